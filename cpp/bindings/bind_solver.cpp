@@ -1,0 +1,178 @@
+// The solver and its zero-copy field views.
+//
+// Each field is returned as a NumPy array that points into the C++ storage and keeps the
+// solver alive (its base is the solver). A view is invalid after the particle count changes:
+// take it again then. Inputs are strict: a wrong dtype raises TypeError instead of being
+// silently copied.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "sphcore/solver.hpp"
+
+namespace py = pybind11;
+using namespace sphcore;
+
+namespace {
+template <class T>
+py::array_t<T> view(std::vector<T>& v, Index n, int width, py::handle owner) {
+  if (width == 1) return py::array_t<T>({static_cast<py::ssize_t>(n)}, {sizeof(T)}, v.data(), owner);
+  return py::array_t<T>({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(width)},
+                        {static_cast<py::ssize_t>(width * sizeof(T)), static_cast<py::ssize_t>(sizeof(T))}, v.data(),
+                        owner);
+}
+
+using DArr = py::array_t<double, py::array::c_style>;
+using IArr = py::array_t<std::int32_t, py::array::c_style>;
+
+void require_shape(const py::array& a, py::ssize_t n, py::ssize_t width, const char* name) {
+  const bool ok = width == 1 ? (a.ndim() == 1 && a.shape(0) == n)
+                             : (a.ndim() == 2 && a.shape(0) == n && a.shape(1) == width);
+  if (!ok)
+    throw py::value_error(std::string(name) + " must have shape (" + std::to_string(n) +
+                          (width == 1 ? ",)" : ", " + std::to_string(width) + ")"));
+}
+}  // namespace
+
+void bind_solver(py::module_& m) {
+  py::register_exception<BlowUp>(m, "NumericalBlowUp", PyExc_RuntimeError);
+
+  py::class_<Phase>(m, "Phase")
+      .def(py::init([](double rho0, double c, double gamma, double mu) { return Phase{rho0, c, gamma, mu}; }),
+           py::arg("rho0"), py::arg("c"), py::arg("gamma"), py::arg("mu"))
+      .def_readwrite("rho0", &Phase::rho0)
+      .def_readwrite("c", &Phase::c)
+      .def_readwrite("gamma", &Phase::gamma)
+      .def_readwrite("mu", &Phase::mu);
+
+  py::enum_<ViscosityKind>(m, "ViscosityKind")
+      .value("MACIA2011", ViscosityKind::Macia2011)
+      .value("MORRIS1997", ViscosityKind::Morris1997);
+
+  py::class_<TimeStepFactors>(m, "TimeStepFactors")
+      .def(py::init<>())
+      .def_readwrite("acoustic", &TimeStepFactors::acoustic)
+      .def_readwrite("viscous", &TimeStepFactors::viscous)
+      .def_readwrite("force", &TimeStepFactors::force)
+      .def_readwrite("dt_max", &TimeStepFactors::dt_max);
+
+  py::class_<SolverParams>(m, "SolverParams")
+      .def(py::init<>())
+      .def_property("domain_lo", [](const SolverParams& p) { return std::array<double, 2>{p.domain.lo.x(), p.domain.lo.y()}; },
+                    [](SolverParams& p, std::array<double, 2> v) { p.domain.lo = {v[0], v[1]}; })
+      .def_property("domain_hi", [](const SolverParams& p) { return std::array<double, 2>{p.domain.hi.x(), p.domain.hi.y()}; },
+                    [](SolverParams& p, std::array<double, 2> v) { p.domain.hi = {v[0], v[1]}; })
+      .def_property("periodic", [](const SolverParams& p) { return std::array<bool, 2>{p.domain.periodic_x, p.domain.periodic_y}; },
+                    [](SolverParams& p, std::array<bool, 2> v) { p.domain.periodic_x = v[0]; p.domain.periodic_y = v[1]; })
+      .def_property("body_force", [](const SolverParams& p) { return std::array<double, 2>{p.body_force.x(), p.body_force.y()}; },
+                    [](SolverParams& p, std::array<double, 2> v) { p.body_force = {v[0], v[1]}; })
+      .def_readwrite("dx", &SolverParams::dx)
+      .def_readwrite("kernel", &SolverParams::kernel)
+      .def_readwrite("support_over_dx", &SolverParams::support_over_dx)
+      .def_readwrite("p_back", &SolverParams::p_back)
+      .def_readwrite("viscosity", &SolverParams::viscosity)
+      .def_readwrite("viscous_K", &SolverParams::viscous_K)
+      .def_readwrite("eta_over_h", &SolverParams::eta_over_h)
+      .def_readwrite("dt_factors", &SolverParams::dt_factors)
+      .def_readwrite("shifting", &SolverParams::shifting)
+      .def_readwrite("reorder_interval", &SolverParams::reorder_interval)
+      .def_readwrite("neighbor_skin", &SolverParams::neighbor_skin)
+      .def_readwrite("max_speed", &SolverParams::max_speed);
+
+  py::class_<Solver>(m, "Solver")
+      .def(py::init<SolverParams, std::vector<Phase>>(), py::arg("params"), py::arg("phases"))
+      .def("add_particles",
+           [](Solver& s, DArr pos, DArr vel, DArr mass, DArr vol, IArr phase, IArr kind, DArr wall_vel) {
+             const py::ssize_t n = pos.ndim() == 2 ? pos.shape(0) : -1;
+             require_shape(pos, n, 2, "pos");
+             require_shape(vel, n, 2, "vel");
+             require_shape(wall_vel, n, 2, "wall_vel");
+             require_shape(mass, n, 1, "mass");
+             require_shape(vol, n, 1, "vol");
+             require_shape(phase, n, 1, "phase");
+             require_shape(kind, n, 1, "kind");
+             Particles& ps = s.particles();
+             const Index first = ps.append(static_cast<Index>(n));
+             for (py::ssize_t i = 0; i < n; ++i) {
+               const Index k = first + static_cast<Index>(i);
+               for (int d = 0; d < 2; ++d) {
+                 ps.pos[2 * k + d] = pos.at(i, d);
+                 ps.vel[2 * k + d] = vel.at(i, d);
+                 ps.wall_vel[2 * k + d] = wall_vel.at(i, d);
+               }
+               ps.mass[k] = mass.at(i);
+               ps.vol[k] = vol.at(i);
+               ps.rho[k] = vol.at(i) > 0 ? mass.at(i) / vol.at(i) : 0.0;
+               ps.phase[k] = phase.at(i);
+               ps.kind[k] = kind.at(i);
+             }
+             s.particles_changed();
+             return first;
+           },
+           py::arg("pos").noconvert(), py::arg("vel").noconvert(), py::arg("mass").noconvert(),
+           py::arg("vol").noconvert(), py::arg("phase").noconvert(), py::arg("kind").noconvert(),
+           py::arg("wall_vel").noconvert(), "Appends particles (float64 / int32 arrays); returns the first index.")
+      .def("summation_volumes", &Solver::summation_volumes, py::call_guard<py::gil_scoped_release>())
+      .def("particles_changed", &Solver::particles_changed,
+           "Marks positions or the particle set as edited: the next step rebuilds neighbour lists and state.")
+      .def("initialize", &Solver::initialize, py::call_guard<py::gil_scoped_release>())
+      .def("step", &Solver::step, py::call_guard<py::gil_scoped_release>())
+      .def("run", &Solver::run, py::arg("steps"), py::call_guard<py::gil_scoped_release>())
+      .def("advance_to", &Solver::advance_to, py::arg("t_end"), py::call_guard<py::gil_scoped_release>())
+      .def_property("time", &Solver::time, &Solver::set_time)
+      .def_property_readonly("dt", &Solver::dt)
+      .def_property_readonly("steps", &Solver::steps)
+      .def_property_readonly("smoothing_length", &Solver::smoothing_length)
+      .def_property_readonly("support", &Solver::support)
+      .def_property_readonly("list_radius", &Solver::list_radius)
+      .def_property_readonly("list_builds", &Solver::list_builds)
+      .def_property_readonly("mean_neighbors", &Solver::mean_neighbors)
+      .def_property_readonly("bytes_per_particle", &Solver::bytes_per_particle)
+      .def_property_readonly("dt_limits", [](const Solver& s) {
+        const auto& L = s.limits();
+        py::dict d;
+        d["acoustic"] = L.acoustic;
+        d["viscous"] = L.viscous;
+        d["force"] = L.force;
+        d["binding"] = std::string(L.binding());
+        return d;
+      })
+      .def("neighbors_of", &Solver::neighbors_of, py::arg("i"))
+      .def("timers", [](const Solver& s) {
+        const auto& t = s.timers();
+        py::dict d;
+        d["neighbour_search"] = t.neighbours;
+        d["density"] = t.density;
+        d["walls"] = t.walls;
+        d["forces"] = t.forces;
+        d["integration"] = t.integration;
+        return d;
+      }, "Seconds spent in each phase of the step since the last reset_timers().")
+      .def("reset_timers", &Solver::reset_timers)
+      .def("kinetic_energy", &Solver::kinetic_energy)
+      .def("max_fluid_speed", &Solver::max_fluid_speed)
+      .def("total_fluid_mass", &Solver::total_fluid_mass)
+      .def_property_readonly("size", [](const Solver& s) { return s.particles().size(); })
+      .def_property_readonly("pos", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().pos, s.particles().size(), 2, self); })
+      .def_property_readonly("vel", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().vel, s.particles().size(), 2, self); })
+      .def_property_readonly("acc", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().acc, s.particles().size(), 2, self); })
+      .def_property_readonly("wall_vel", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().wall_vel, s.particles().size(), 2, self); })
+      .def_property_readonly("rho", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().rho, s.particles().size(), 1, self); })
+      .def_property_readonly("p", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().p, s.particles().size(), 1, self); })
+      .def_property_readonly("mass", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().mass, s.particles().size(), 1, self); })
+      .def_property_readonly("vol", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().vol, s.particles().size(), 1, self); })
+      .def_property_readonly("phase", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().phase, s.particles().size(), 1, self); })
+      .def_property_readonly("kind", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().kind, s.particles().size(), 1, self); })
+      .def_property_readonly("id", [](py::object self) {
+        auto& s = self.cast<Solver&>(); return view(s.particles().id, s.particles().size(), 1, self); });
+}

@@ -1,0 +1,19 @@
+// The private extension module sphstudy._core; each area binds itself in its own file.
+#include <pybind11/pybind11.h>
+#include <omp.h>
+
+namespace py = pybind11;
+
+void bind_particles(py::module_& m);
+void bind_solver(py::module_& m);
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "sphstudy's compiled SPH core (private: use the sphstudy package)";
+  m.def("set_num_threads", [](int n) {
+    if (n < 1) throw py::value_error("threads must be >= 1, got " + std::to_string(n));
+    omp_set_num_threads(n);
+  }, py::arg("n"), "Number of OpenMP threads for every later call (process-wide).");
+  m.def("get_max_threads", &omp_get_max_threads);
+  bind_particles(m);
+  bind_solver(m);
+}

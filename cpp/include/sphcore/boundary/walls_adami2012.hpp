@@ -1,0 +1,58 @@
+// Generalised wall boundary condition of Adami, Hu & Adams 2012 (J. Comput. Phys. 231:7057).
+//
+// Wall (dummy) particles carry a pressure extrapolated from the fluid, including the
+// hydrostatic and wall-acceleration part (their Eq. 27):
+//   p_w = [ sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf ] / sum_f W_wf
+// and, for no-slip walls, a ghost velocity that mirrors the smoothed fluid velocity about the
+// prescribed wall velocity (their Eqs. 22-23):  u~_w = 2 u_w - sum_f u_f W_wf / sum_f W_wf.
+// Free-slip walls take part in the pressure force but not in the viscous force (their
+// Section 2.3), so they exert no shear. A wall particle with no fluid neighbour keeps p_back.
+#pragma once
+#include <vector>
+#include "../domain.hpp"
+#include "../neighbor_search.hpp"
+#include "../particles.hpp"
+
+namespace sphcore::boundary {
+
+template <class Kernel>
+void update_walls_adami2012(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
+                            const Vec2& g, Real p_back, std::vector<Real>& ghost_vel) {
+  const Index n = ps.size();
+  ghost_vel.resize(2 * static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+  for (Index w = 0; w < n; ++w) {
+    if (ps.kind[w] == static_cast<std::int32_t>(Kind::Fluid)) continue;
+    const Real xw = ps.pos[2 * w], yw = ps.pos[2 * w + 1];
+    Real sW = 0, sp = 0, srx = 0, sry = 0, sux = 0, suy = 0;
+    const Index* nb = nl.begin(w);
+    for (Index k = 0, c = nl.count(w); k < c; ++k) {
+      const Index f = nb[k];
+      if (ps.kind[f] != static_cast<std::int32_t>(Kind::Fluid)) continue;
+      Real dx = xw - ps.pos[2 * f], dy = yw - ps.pos[2 * f + 1];
+      dom.wrap_displacement(dx, dy);
+      const Real r2 = dx * dx + dy * dy;
+      if (r2 >= kernel.support2) continue;  // in the list's skin only
+      const Real W = kernel.W(std::sqrt(r2));
+      sW += W;
+      sp += ps.p[f] * W;
+      srx += ps.rho[f] * dx * W;
+      sry += ps.rho[f] * dy * W;
+      sux += ps.vel[2 * f] * W;
+      suy += ps.vel[2 * f + 1] * W;
+    }
+    const Real uwx = ps.wall_vel[2 * w], uwy = ps.wall_vel[2 * w + 1];
+    if (sW > 0) {
+      // Walls move at a prescribed constant velocity here, so a_w = 0.
+      ps.p[w] = (sp + g.x() * srx + g.y() * sry) / sW;  // Adami 2012 Eq. 27
+      ghost_vel[2 * w] = 2.0 * uwx - sux / sW;           // Eq. 22-23
+      ghost_vel[2 * w + 1] = 2.0 * uwy - suy / sW;
+    } else {
+      ps.p[w] = p_back;
+      ghost_vel[2 * w] = uwx;
+      ghost_vel[2 * w + 1] = uwy;
+    }
+  }
+}
+
+}  // namespace sphcore::boundary

@@ -1,0 +1,37 @@
+// The rectangular domain and its periodic directions.
+#pragma once
+#include <cmath>
+#include "types.hpp"
+
+namespace sphcore {
+
+struct Domain {
+  Vec2 lo{0.0, 0.0}, hi{1.0, 1.0};
+  bool periodic_x = false, periodic_y = false;
+
+  Real length_x() const { return hi.x() - lo.x(); }
+  Real length_y() const { return hi.y() - lo.y(); }
+
+  // Minimum-image displacement r_a - r_b. The branch is taken the same way for every pair of
+  // a scene, so it predicts perfectly and costs next to nothing where nothing is periodic.
+  void wrap_displacement(Real& dx, Real& dy) const {
+    if (periodic_x) {
+      const Real L = length_x();
+      if (dx > 0.5 * L) dx -= L; else if (dx < -0.5 * L) dx += L;
+    }
+    if (periodic_y) {
+      const Real L = length_y();
+      if (dy > 0.5 * L) dy -= L; else if (dy < -0.5 * L) dy += L;
+    }
+  }
+  // Brings a position back into [lo, hi) along periodic directions.
+  void wrap_position(Real& x, Real& y) const {
+    if (periodic_x) { const Real L = length_x(); x = lo.x() + (x - lo.x()) - L * std::floor((x - lo.x()) / L); }
+    if (periodic_y) { const Real L = length_y(); y = lo.y() + (y - lo.y()) - L * std::floor((y - lo.y()) / L); }
+  }
+  bool contains(Real x, Real y) const {
+    return x >= lo.x() && x <= hi.x() && y >= lo.y() && y <= hi.y();
+  }
+};
+
+}  // namespace sphcore

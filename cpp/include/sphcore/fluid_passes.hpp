@@ -1,0 +1,126 @@
+// The neighbour passes over fluid particles, as templates on the kernel so that the kernel
+// is inlined into the pair loop. One pass per data dependency: density (Eq. 5) and the
+// equation of state (Eq. 8) need only positions; the fused force pass (Eqs. 6-7) needs the
+// pressures of every neighbour, walls included, so it comes after the wall update.
+#pragma once
+#include <vector>
+#include "domain.hpp"
+#include "eos.hpp"
+#include "neighbor_search.hpp"
+#include "particles.hpp"
+#include "terms/pressure_gradient.hpp"
+#include "terms/viscosity_macia2011.hpp"
+#include "terms/viscosity_morris1997.hpp"
+
+namespace sphcore {
+
+// Volume by summation, V_a = 1 / sum_b W_ab over every neighbour (walls included, which is
+// what completes the kernel support at a wall), rho_a = m_a / V_a (Eq. 5), then p_a (Eq. 8).
+// With `all_kinds` the volumes of wall particles are summed too (used to set initial masses).
+template <class Kernel>
+void density_and_pressure(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
+                          const std::vector<Phase>& phases, Real p_back, bool all_kinds = false) {
+  const Index n = ps.size();
+  const Real W0 = kernel.W(0.0);
+#pragma omp parallel for schedule(static)
+  for (Index a = 0; a < n; ++a) {
+    if (!all_kinds && !ps.is_fluid(a)) continue;
+    const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    Real s = W0;
+    const Index* nb = nl.begin(a);
+    for (Index k = 0, c = nl.count(a); k < c; ++k) {
+      const Index b = nb[k];
+      Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
+      dom.wrap_displacement(dx, dy);
+      const Real r2 = dx * dx + dy * dy;
+      if (r2 >= kernel.support2) continue;  // in the list's skin only
+      s += kernel.W(std::sqrt(r2));
+    }
+    ps.vol[a] = 1.0 / s;                  // Eq. 5
+    if (!ps.is_fluid(a)) continue;
+    ps.rho[a] = ps.mass[a] * s;           // Eq. 5
+    ps.p[a] = tait_pressure(phases[ps.phase[a]], ps.rho[a], p_back);  // Eq. 8
+  }
+}
+
+// The viscous operator, chosen once per scene and compiled into the force pass.
+struct MaciaViscosity {  // paper Eq. 7, K = 8
+  Real K;
+  void operator()(Real Vb, Real mu_bar, Real eta2, Real dW_r, Real dx, Real dy, Real dux, Real duy, Real& fx,
+                  Real& fy) const {
+    terms::viscosity_macia2011(K, Vb, mu_bar, eta2, dW_r, dx, dy, dux, duy, fx, fy);
+  }
+};
+struct MorrisViscosity {  // Morris et al. 1997
+  void operator()(Real Vb, Real mu_bar, Real eta2, Real dW_r, Real dx, Real dy, Real dux, Real duy, Real& fx,
+                  Real& fy) const {
+    terms::viscosity_morris1997(Vb, mu_bar, eta2, dW_r, dx, dy, dux, duy, fx, fy);
+  }
+};
+
+struct ForceParams {
+  Real eta2 = 0.0;   // eta^2 of the viscous term
+  Vec2 g{0.0, 0.0};  // body force per unit mass
+};
+
+// With `Shift`, the force pass also accumulates the zeroth-order residue
+// grad C_a = sum_b V_b grad W_ab (zero on a uniform distribution) for particle shifting.
+
+// Fused pressure + viscous force (Eqs. 6-7) and body force: acc_a = (f_p + f_v) / rho_a + g.
+template <class Kernel, class Viscosity, bool Shift>
+void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
+                             const Viscosity& viscosity, const std::vector<Phase>& phases, const ForceParams& fp,
+                             const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c) {
+  const Index n = ps.size();
+  constexpr auto wall = static_cast<std::int32_t>(Kind::Wall);
+  constexpr auto fluid = static_cast<std::int32_t>(Kind::Fluid);
+#pragma omp parallel for schedule(static)
+  for (Index a = 0; a < n; ++a) {
+    if (!ps.is_fluid(a)) continue;
+    const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    const Real uxa = ps.vel[2 * a], uya = ps.vel[2 * a + 1];
+    const Real pa = ps.p[a], rhoa = ps.rho[a];
+    const Real mua = phases[ps.phase[a]].mu;
+    Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
+    const Index* nb = nl.begin(a);
+    for (Index k = 0, c = nl.count(a); k < c; ++k) {
+      const Index b = nb[k];
+      Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
+      dom.wrap_displacement(dx, dy);
+      const Real r2 = dx * dx + dy * dy;
+      if (r2 >= kernel.support2) continue;  // in the list's skin only
+      const Real dW_r = kernel.dW_over_r(std::sqrt(r2));
+      const Real Vb = ps.vol[b];
+      terms::pressure_gradient(Vb, pa, ps.p[b], dW_r, dx, dy, fx, fy);
+      const std::int32_t kb = ps.kind[b];
+      if constexpr (Shift) {
+        const Real wx = Vb * dW_r * dx, wy = Vb * dW_r * dy;  // V_b grad_a W_ab
+        gcx += wx;
+        gcy += wy;
+        // grad u_a = sum_b V_b (u_b - u_a) (x) grad W_ab, for the shift's velocity correction;
+        // wall neighbours enter with their ghost velocity.
+        const bool isw = kb != fluid;
+        const Real ubx = isw ? ghost_vel[2 * b] : ps.vel[2 * b], uby = isw ? ghost_vel[2 * b + 1] : ps.vel[2 * b + 1];
+        gxx += (ubx - uxa) * wx;
+        gxy += (ubx - uxa) * wy;
+        gyx += (uby - uya) * wx;
+        gyy += (uby - uya) * wy;
+      }
+      if (kb == fluid) {
+        const Real mu_bar = terms::mean_viscosity(rhoa, ps.rho[b], mua, phases[ps.phase[b]].mu);
+        viscosity(Vb, mu_bar, fp.eta2, dW_r, dx, dy, uxa - ps.vel[2 * b], uya - ps.vel[2 * b + 1], fx, fy);
+      } else if (kb == wall) {
+        // No-slip wall: the ghost velocity stands for the wall; the wall takes the fluid's mu.
+        viscosity(Vb, mua, fp.eta2, dW_r, dx, dy, uxa - ghost_vel[2 * b], uya - ghost_vel[2 * b + 1], fx, fy);
+      }
+    }
+    ps.acc[2 * a] = fx / rhoa + fp.g.x();      // Eq. 6
+    ps.acc[2 * a + 1] = fy / rhoa + fp.g.y();
+    if constexpr (Shift) {
+      Real* g = &(*grad_c)[6 * static_cast<std::size_t>(a)];
+      g[0] = gcx; g[1] = gcy; g[2] = gxx; g[3] = gxy; g[4] = gyx; g[5] = gyy;
+    }
+  }
+}
+
+}  // namespace sphcore

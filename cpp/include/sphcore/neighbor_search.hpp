@@ -1,0 +1,55 @@
+// Cell-linked list (cell edge >= kernel support) and the neighbour lists built from it.
+//
+// Lists are stored with a fixed stride per particle (CSR would need a second pass over the
+// cells): the stride starts at 1.4x the lattice neighbour count and grows when a particle
+// overflows it, so compressed regions cost a rebuild, never a wrong answer. Each particle's
+// list is built by the thread that owns the particle, in a fixed cell order: the result does
+// not depend on the thread count. A particle is not in its own list.
+#pragma once
+#include <vector>
+#include "domain.hpp"
+#include "particles.hpp"
+
+namespace sphcore {
+
+class CellGrid {
+ public:
+  void build(const Particles& ps, const Domain& domain, Real support);
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int cell_of(Real x, Real y) const;
+  const std::vector<Index>& cell_start() const { return cell_start_; }
+  const std::vector<Index>& sorted() const { return sorted_; }
+  // Particle order that makes each cell contiguous in memory (for Particles::permute).
+  const std::vector<Index>& order() const { return sorted_; }
+  int cell_x(Real x) const;
+  int cell_y(Real y) const;
+  const Domain& domain() const { return domain_; }
+
+ private:
+  Domain domain_;
+  int nx_ = 0, ny_ = 0;
+  Real cell_w_ = 1.0, cell_h_ = 1.0;
+  std::vector<Index> cell_start_, sorted_, cell_index_;
+};
+
+class NeighborList {
+ public:
+  // Builds the lists of every particle within `support` (strictly closer than it).
+  void build(const Particles& ps, const CellGrid& grid, Real support);
+  Index count(Index i) const { return count_[i]; }
+  const Index* begin(Index i) const { return &index_[static_cast<std::size_t>(i) * stride_]; }
+  int stride() const { return stride_; }
+  double mean_count() const;
+  std::size_t bytes_per_particle() const { return (stride_ + 1) * sizeof(Index); }
+  void set_initial_stride(int s) { stride_ = s; }
+
+ private:
+  int stride_ = 0;
+  std::vector<Index> count_, index_;
+};
+
+// O(n^2) reference search for tests.
+std::vector<std::vector<Index>> brute_force_neighbors(const Particles& ps, const Domain& domain, Real support);
+
+}  // namespace sphcore

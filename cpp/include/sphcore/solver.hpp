@@ -1,0 +1,122 @@
+// The solver: owns the particles, the cell grid, the neighbour lists and the scene's
+// parameters; advances with a kick-drift-kick (velocity Verlet) integrator and an adaptive
+// time step. Two solvers in one process are independent (no global state).
+#pragma once
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#include "domain.hpp"
+#include "eos.hpp"
+#include "integrators/time_step_limits.hpp"
+#include "kernels.hpp"
+#include "neighbor_search.hpp"
+#include "particles.hpp"
+
+namespace sphcore {
+
+enum class ViscosityKind : std::int32_t { Macia2011 = 0, Morris1997 = 1 };
+
+struct SolverParams {
+  Domain domain;
+  Real dx = 0.01;                 // initial particle spacing [m]
+  KernelKind kernel = KernelKind::Quintic;
+  Real support_over_dx = 3.0;     // kernel support radius / dx (the paper's h = 3 dx)
+  Real p_back = 0.0;              // background pressure of Eq. 8 [Pa]
+  Vec2 body_force{0.0, 0.0};      // [m/s^2]
+  ViscosityKind viscosity = ViscosityKind::Macia2011;
+  Real viscous_K = 8.0;           // Eq. 7 prefactor
+  Real eta_over_h = 0.01;         // eta = eta_over_h * h_s (h_s = support / 3 for the quintic)
+  TimeStepFactors dt_factors;
+  // Particle shifting (beyond the paper; off by default): after each step fluid particles
+  // move by dr = -A h_s |u|max dt grad C (Lind et al. 2012, J. Comput. Phys. 231:1499;
+  // scaled by the advection length as in Sun et al. 2017), which keeps the distribution
+  // uniform where the flow strains it. 0 switches it off and compiles it out of the pass.
+  Real shifting = 0.0;
+  int reorder_interval = 16;      // least steps between reorderings of the particles by cell
+  // Verlet skin [dx]: lists hold neighbours within support + skin and are rebuilt only once
+  // particles may have travelled skin / 2, so most steps skip the neighbour search.
+  Real neighbor_skin = 0.3;
+  Real max_speed = 0.0;           // blow-up threshold [m/s]; 0 means 10 x the largest c
+};
+
+// Thrown when a value turns non-finite or explodes; names the step, the particle and the field.
+class BlowUp : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Wall-clock seconds spent in each phase of the step, for profiling (`sphstudy bench`).
+struct PhaseTimers {
+  double neighbours = 0, density = 0, walls = 0, forces = 0, integration = 0;
+};
+
+class Solver {
+ public:
+  Solver(SolverParams params, std::vector<Phase> phases);
+
+  Particles& particles() { return ps_; }
+  const Particles& particles() const { return ps_; }
+  const SolverParams& params() const { return params_; }
+  const std::vector<Phase>& phases() const { return phases_; }
+
+  // Volumes V = 1 / sum_b W_ab of every particle at the current positions (Eq. 5); used to
+  // choose masses so that a scene starts at a prescribed density field.
+  std::vector<Real> summation_volumes();
+
+  // Computes density, pressure, wall values and accelerations at the current state and the
+  // next time step. Called by the first step(); call again after editing particle fields.
+  void initialize();
+  void step();
+  void run(long n);
+  // Steps until time >= t_end (the last step is shortened to land on t_end).
+  void advance_to(Real t_end);
+
+  Real time() const { return time_; }
+  Real dt() const { return dt_; }
+  long steps() const { return steps_; }
+  const TimeStepLimits& limits() const { return limits_; }
+  Real smoothing_length() const;
+  Real support() const { return params_.support_over_dx * params_.dx; }
+  Real list_radius() const { return support() + params_.neighbor_skin * params_.dx; }
+  long list_builds() const { return list_builds_; }
+  double mean_neighbors() const { return nl_.mean_count(); }
+  std::size_t bytes_per_particle() const;
+  std::vector<Index> neighbors_of(Index i) const;
+  void set_time(Real t) { time_ = t; }
+  // Call after adding, removing or moving particles by hand: the next step rebuilds the lists.
+  void particles_changed() { travel_since_build_ = std::numeric_limits<Real>::infinity(); initialized_ = false; }
+  const PhaseTimers& timers() const { return timers_; }
+  void reset_timers() { timers_ = PhaseTimers{}; }
+
+  // Diagnostics over fluid particles.
+  Real kinetic_energy() const;
+  Real max_fluid_speed() const;
+  Real total_fluid_mass() const;
+
+ private:
+  template <class Kernel> void compute_state(const Kernel& kernel);
+  template <class Kernel, class Viscosity> void compute_forces(const Kernel& kernel, const Viscosity& viscosity);
+  void apply_shifting(Real dt);
+  template <class Kernel> void step_with(const Kernel& kernel, Real dt_cap);
+  void rebuild_neighbors(bool force = false);
+  void check_finite_and_bounded();
+  void check_in_domain();
+  void update_time_step();
+
+  SolverParams params_;
+  std::vector<Phase> phases_;
+  Particles ps_;
+  CellGrid grid_;
+  NeighborList nl_;
+  std::vector<Real> ghost_vel_, grad_c_;
+  Real time_ = 0.0, dt_ = 0.0, c_max_ = 0.0, nu_max_ = 0.0, max_speed_ = 0.0;
+  long steps_ = 0;
+  long list_builds_ = 0, last_reorder_step_ = -1;
+  Real travel_since_build_ = std::numeric_limits<Real>::infinity();  // bound on any displacement
+  bool initialized_ = false;
+  TimeStepLimits limits_{};
+  PhaseTimers timers_;
+};
+
+}  // namespace sphcore

@@ -1,0 +1,23 @@
+// Viscous force, paper Eq. 7 with the prefactor K = 2 (d + 2) = 8 in 2D (Macia et al. 2011,
+// Prog. Theor. Phys. 125:1091):
+//   f_a,v = K sum_b V_b mu_bar (u_ab . r_ab) / (r_ab^2 + eta^2) grad W_ab,   eta = 0.1 h
+// For a divergence-free field this sum approximates mu_bar Laplacian(u). The inter-particle
+// viscosity is the density-weighted mean mu_bar = (rho_a mu_b + rho_b mu_a) / (rho_a + rho_b).
+#pragma once
+#include "../types.hpp"
+
+namespace sphcore::terms {
+
+inline Real mean_viscosity(Real rho_a, Real rho_b, Real mu_a, Real mu_b) {
+  return (rho_a * mu_b + rho_b * mu_a) / (rho_a + rho_b);
+}
+
+inline void viscosity_macia2011(Real K, Real Vb, Real mu_bar, Real eta2, Real dW_r, Real dx, Real dy,
+                                Real dux, Real duy, Real& fx, Real& fy) {
+  const Real r2 = dx * dx + dy * dy;
+  const Real s = K * Vb * mu_bar * (dux * dx + duy * dy) / (r2 + eta2) * dW_r;  // Eq. 7
+  fx += s * dx;
+  fy += s * dy;
+}
+
+}  // namespace sphcore::terms

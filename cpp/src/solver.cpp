@@ -1,0 +1,339 @@
+#include "sphcore/solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <omp.h>
+
+#include "sphcore/boundary/walls_adami2012.hpp"
+#include "sphcore/fluid_passes.hpp"
+
+namespace sphcore {
+
+namespace {
+const char* kind_name(std::int32_t k) {
+  switch (static_cast<Kind>(k)) {
+    case Kind::Fluid: return "fluid";
+    case Kind::Wall: return "wall";
+    case Kind::SlipWall: return "slip wall";
+    case Kind::Inflow: return "inflow";
+    case Kind::Outflow: return "outflow";
+  }
+  return "unknown";
+}
+
+// Calls f with the scene's kernel object: the only place the kernel choice is dispatched.
+template <class F>
+void with_kernel(const SolverParams& p, F&& f) {
+  const Real support = p.support_over_dx * p.dx;
+  switch (p.kernel) {
+    case KernelKind::Quintic: f(QuinticSpline(support)); return;
+    case KernelKind::WendlandC2: f(WendlandC2(support)); return;
+  }
+  throw std::invalid_argument("unknown kernel");
+}
+}  // namespace
+
+Solver::Solver(SolverParams params, std::vector<Phase> phases) : params_(params), phases_(std::move(phases)) {
+  if (!(params_.dx > 0)) throw std::invalid_argument("dx must be > 0");
+  if (!(params_.support_over_dx >= 1.0)) throw std::invalid_argument("support_over_dx must be >= 1");
+  if (phases_.empty()) throw std::invalid_argument("at least one phase is needed");
+  for (const auto& ph : phases_) {
+    c_max_ = std::max(c_max_, ph.c);
+    nu_max_ = std::max(nu_max_, ph.mu / ph.rho0);
+  }
+  max_speed_ = params_.max_speed > 0 ? params_.max_speed : 10.0 * c_max_;
+  // Start the list stride at 1.4x the lattice neighbour count pi (R/dx)^2.
+  const Real r_list = params_.support_over_dx + params_.neighbor_skin;
+  nl_.set_initial_stride(static_cast<int>(1.25 * M_PI * r_list * r_list) + 8);
+}
+
+Real Solver::smoothing_length() const {
+  Real h = 0;
+  with_kernel(params_, [&](const auto& k) { h = k.h; });
+  return h;
+}
+
+std::size_t Solver::bytes_per_particle() const {
+  // Particle fields, the ghost velocity of walls, the cell grid (index and sorted order) and
+  // the neighbour list.
+  return ps_.bytes_per_particle() + 2 * sizeof(Real) + 2 * sizeof(Index) + nl_.bytes_per_particle();
+}
+
+void Solver::rebuild_neighbors(bool force) {
+  // The lists hold every pair closer than support + skin; they stay complete while no two
+  // particles have closed in by more than the skin, i.e. while each moved less than skin / 2.
+  const Real skin = params_.neighbor_skin * params_.dx;
+  if (!force && 2.0 * travel_since_build_ < skin) return;
+  const double t0 = omp_get_wtime();
+  const Real radius = list_radius();
+  grid_.build(ps_, params_.domain, radius);
+  if (params_.reorder_interval > 0 &&
+      (last_reorder_step_ < 0 || steps_ - last_reorder_step_ >= params_.reorder_interval)) {
+    // Cell order puts the neighbours of a particle close in memory.
+    const std::vector<Index> order = grid_.order();
+    ps_.permute(order);
+    grid_.build(ps_, params_.domain, radius);
+    last_reorder_step_ = steps_;
+  }
+  nl_.build(ps_, grid_, radius);
+  travel_since_build_ = 0.0;
+  ++list_builds_;
+  timers_.neighbours += omp_get_wtime() - t0;
+}
+
+std::vector<Real> Solver::summation_volumes() {
+  check_in_domain();
+  rebuild_neighbors(/*force=*/true);
+  with_kernel(params_, [&](const auto& k) {
+    density_and_pressure(ps_, nl_, params_.domain, k, phases_, params_.p_back, /*all_kinds=*/true);
+  });
+  return ps_.vol;
+}
+
+std::vector<Index> Solver::neighbors_of(Index i) const {
+  if (i < 0 || i >= ps_.size()) throw std::out_of_range("particle index out of range");
+  return std::vector<Index>(nl_.begin(i), nl_.begin(i) + nl_.count(i));
+}
+
+template <class Kernel>
+void Solver::compute_state(const Kernel& kernel) {
+  double t0 = omp_get_wtime();
+  density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back);
+  double t1 = omp_get_wtime();
+  timers_.density += t1 - t0;
+  boundary::update_walls_adami2012(ps_, nl_, params_.domain, kernel, params_.body_force, params_.p_back,
+                                   ghost_vel_);
+  t0 = omp_get_wtime();
+  timers_.walls += t0 - t1;
+  if (params_.viscosity == ViscosityKind::Macia2011)
+    compute_forces(kernel, MaciaViscosity{params_.viscous_K});
+  else
+    compute_forces(kernel, MorrisViscosity{});
+  timers_.forces += omp_get_wtime() - t0;
+}
+
+template <class Kernel, class Viscosity>
+void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
+  ForceParams fp;
+  const Real eta = params_.eta_over_h * kernel.h;
+  fp.eta2 = eta * eta;
+  fp.g = params_.body_force;
+  if (params_.shifting > 0) {
+    grad_c_.resize(3 * ps_.pos.size());
+    pressure_viscous_forces<Kernel, Viscosity, true>(ps_, nl_, params_.domain, kernel, viscosity, phases_, fp,
+                                                     ghost_vel_, &grad_c_);
+  } else {
+    pressure_viscous_forces<Kernel, Viscosity, false>(ps_, nl_, params_.domain, kernel, viscosity, phases_, fp,
+                                                      ghost_vel_, nullptr);
+  }
+}
+
+void Solver::apply_shifting(Real dt) {
+  // dr = -A h_s |u|max dt grad C, capped at 0.1 h_s per step so a noisy particle cannot jump.
+  const Real h = smoothing_length();
+  const Real scale = params_.shifting * h * max_fluid_speed() * dt;
+  const Real cap = 0.1 * h;
+  const Index n = ps_.size();
+  const Domain& dom = params_.domain;
+  Real shift_max = 0;
+#pragma omp parallel for schedule(static) reduction(max : shift_max)
+  for (Index i = 0; i < n; ++i) {
+    if (!ps_.is_fluid(i)) continue;
+    const Real* g = &grad_c_[6 * static_cast<std::size_t>(i)];
+    Real sx = -scale * g[0], sy = -scale * g[1];
+    const Real len = std::hypot(sx, sy);
+    if (len > cap) { sx *= cap / len; sy *= cap / len; }
+    shift_max = std::max(shift_max, std::min(len, cap));
+    ps_.pos[2 * i] += sx;
+    ps_.pos[2 * i + 1] += sy;
+    // The particle takes the velocity of the place it moves to (first-order Taylor).
+    ps_.vel[2 * i] += g[2] * sx + g[3] * sy;
+    ps_.vel[2 * i + 1] += g[4] * sx + g[5] * sy;
+    dom.wrap_position(ps_.pos[2 * i], ps_.pos[2 * i + 1]);
+  }
+  travel_since_build_ += shift_max;
+}
+
+void Solver::initialize() {
+  const Index n = ps_.size();
+  for (Index i = 0; i < n; ++i) {
+    if (ps_.phase[i] < 0 || ps_.phase[i] >= static_cast<std::int32_t>(phases_.size())) {
+      std::ostringstream os;
+      os << "particle " << i << " has phase " << ps_.phase[i] << ", allowed 0.." << phases_.size() - 1;
+      throw std::invalid_argument(os.str());
+    }
+    if (ps_.kind[i] != static_cast<std::int32_t>(Kind::Fluid) && ps_.vol[i] <= 0) {
+      std::ostringstream os;
+      os << "wall particle " << i << " has volume " << ps_.vol[i] << ", must be > 0";
+      throw std::invalid_argument(os.str());
+    }
+  }
+  check_in_domain();
+  rebuild_neighbors(/*force=*/true);
+  with_kernel(params_, [&](const auto& k) { compute_state(k); });
+  check_finite_and_bounded();
+  update_time_step();
+  initialized_ = true;
+}
+
+void Solver::update_time_step() {
+  Real umax2 = 0, amax2 = 0;
+  const Index n = ps_.size();
+#pragma omp parallel for schedule(static) reduction(max : umax2, amax2)
+  for (Index i = 0; i < n; ++i) {
+    if (!ps_.is_fluid(i)) continue;
+    umax2 = std::max(umax2, ps_.vel[2 * i] * ps_.vel[2 * i] + ps_.vel[2 * i + 1] * ps_.vel[2 * i + 1]);
+    amax2 = std::max(amax2, ps_.acc[2 * i] * ps_.acc[2 * i] + ps_.acc[2 * i + 1] * ps_.acc[2 * i + 1]);
+  }
+  limits_ = time_step_limits(params_.dt_factors, smoothing_length(), c_max_, std::sqrt(umax2), nu_max_,
+                             std::sqrt(amax2));
+  dt_ = limits_.dt();
+}
+
+template <class Kernel>
+void Solver::step_with(const Kernel& kernel, Real dt_cap) {
+  double t0 = omp_get_wtime();
+  const Real dt = std::min(dt_, dt_cap);
+  const Index n = ps_.size();
+  const Domain& dom = params_.domain;
+  // Kick (half) and drift. Walls move with their prescribed velocity.
+  Real vmax2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2)
+  for (Index i = 0; i < n; ++i) {
+    Real* v = &ps_.vel[2 * i];
+    Real* x = &ps_.pos[2 * i];
+    Real vx, vy;
+    if (ps_.is_fluid(i)) {
+      v[0] += 0.5 * dt * ps_.acc[2 * i];
+      v[1] += 0.5 * dt * ps_.acc[2 * i + 1];
+      vx = v[0];
+      vy = v[1];
+    } else {
+      vx = ps_.wall_vel[2 * i];
+      vy = ps_.wall_vel[2 * i + 1];
+    }
+    x[0] += dt * vx;
+    x[1] += dt * vy;
+    vmax2 = std::max(vmax2, vx * vx + vy * vy);
+    dom.wrap_position(x[0], x[1]);
+  }
+  travel_since_build_ += std::sqrt(vmax2) * dt;
+  ++steps_;
+  time_ += dt;
+  check_in_domain();
+  timers_.integration += omp_get_wtime() - t0;
+  rebuild_neighbors();
+  // Forces at the new positions with the half-step velocity, then the closing half kick.
+  compute_state(kernel);
+  t0 = omp_get_wtime();
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    if (!ps_.is_fluid(i)) continue;
+    ps_.vel[2 * i] += 0.5 * dt * ps_.acc[2 * i];
+    ps_.vel[2 * i + 1] += 0.5 * dt * ps_.acc[2 * i + 1];
+  }
+  check_finite_and_bounded();
+  // Shift after the step: the next step's neighbour search and density see the new positions.
+  if (params_.shifting > 0) apply_shifting(dt);
+  update_time_step();
+  timers_.integration += omp_get_wtime() - t0;
+}
+
+void Solver::step() {
+  if (!initialized_) initialize();
+  with_kernel(params_, [&](const auto& k) { step_with(k, std::numeric_limits<Real>::infinity()); });
+}
+
+void Solver::run(long n) {
+  for (long s = 0; s < n; ++s) step();
+}
+
+void Solver::advance_to(Real t_end) {
+  if (!initialized_) initialize();
+  with_kernel(params_, [&](const auto& k) {
+    while (time_ < t_end) {
+      const Real remaining = t_end - time_;
+      // Avoid a sliver of a last step: split the last two steps evenly instead.
+      const Real cap = (remaining > dt_ && remaining < 2.0 * dt_) ? 0.5 * remaining : remaining;
+      const bool last = remaining <= dt_;
+      step_with(k, cap);
+      if (last) { time_ = t_end; break; }
+    }
+  });
+}
+
+void Solver::check_in_domain() {
+  const Index n = ps_.size();
+  Index bad = n;
+  const Domain& dom = params_.domain;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+  for (Index i = 0; i < n; ++i)
+    if (!dom.contains(ps_.pos[2 * i], ps_.pos[2 * i + 1]) || !std::isfinite(ps_.pos[2 * i]) ||
+        !std::isfinite(ps_.pos[2 * i + 1]))
+      bad = std::min(bad, i);
+  if (bad < n) {
+    std::ostringstream os;
+    os << "step " << steps_ << ", t = " << time_ << " s: " << kind_name(ps_.kind[bad]) << " particle " << bad
+       << " (id " << ps_.id[bad] << ") field 'position' = (" << ps_.pos[2 * bad] << ", " << ps_.pos[2 * bad + 1]
+       << ") m left the domain [" << dom.lo.x() << ", " << dom.hi.x() << "] x [" << dom.lo.y() << ", "
+       << dom.hi.y() << "]";
+    throw BlowUp(os.str());
+  }
+}
+
+void Solver::check_finite_and_bounded() {
+  const Index n = ps_.size();
+  const Real vmax2 = max_speed_ * max_speed_;
+  Index bad = n;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+  for (Index i = 0; i < n; ++i) {
+    if (!ps_.is_fluid(i)) continue;
+    const Real vx = ps_.vel[2 * i], vy = ps_.vel[2 * i + 1];
+    const bool ok = std::isfinite(ps_.rho[i]) && std::isfinite(ps_.p[i]) && std::isfinite(ps_.acc[2 * i]) &&
+                    std::isfinite(ps_.acc[2 * i + 1]) && vx * vx + vy * vy <= vmax2;  // NaN fails too
+    if (!ok) bad = std::min(bad, i);
+  }
+  if (bad == n) return;
+  const Index i = bad;
+  std::ostringstream os;
+  os << "step " << steps_ << ", t = " << time_ << " s: particle " << i << " (id " << ps_.id[i] << ") at ("
+     << ps_.pos[2 * i] << ", " << ps_.pos[2 * i + 1] << ") m: ";
+  const Real speed = std::hypot(ps_.vel[2 * i], ps_.vel[2 * i + 1]);
+  if (!std::isfinite(ps_.rho[i])) os << "field 'density' = " << ps_.rho[i];
+  else if (!std::isfinite(ps_.p[i])) os << "field 'pressure' = " << ps_.p[i];
+  else if (!std::isfinite(ps_.acc[2 * i]) || !std::isfinite(ps_.acc[2 * i + 1]))
+    os << "field 'acceleration' = (" << ps_.acc[2 * i] << ", " << ps_.acc[2 * i + 1] << ")";
+  else
+    os << "field 'velocity' |u| = " << speed << " m/s exceeds the blow-up limit " << max_speed_ << " m/s";
+  throw BlowUp(os.str());
+}
+
+Real Solver::kinetic_energy() const {
+  Real e = 0;
+  const Index n = ps_.size();
+#pragma omp parallel for schedule(static) reduction(+ : e)
+  for (Index i = 0; i < n; ++i)
+    if (ps_.is_fluid(i))
+      e += 0.5 * ps_.mass[i] * (ps_.vel[2 * i] * ps_.vel[2 * i] + ps_.vel[2 * i + 1] * ps_.vel[2 * i + 1]);
+  return e;
+}
+
+Real Solver::max_fluid_speed() const {
+  Real m = 0;
+  const Index n = ps_.size();
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (Index i = 0; i < n; ++i)
+    if (ps_.is_fluid(i)) m = std::max(m, std::hypot(ps_.vel[2 * i], ps_.vel[2 * i + 1]));
+  return m;
+}
+
+Real Solver::total_fluid_mass() const {
+  Real m = 0;
+  for (Index i = 0; i < ps_.size(); ++i)
+    if (ps_.is_fluid(i)) m += ps_.mass[i];
+  return m;
+}
+
+}  // namespace sphcore

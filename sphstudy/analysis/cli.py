@@ -1,0 +1,101 @@
+"""``sphstudy analyze FILE [--json] [--plots DIR]``: the analysis from the command line.
+
+Exit codes: 0 success, 2 bad usage or bad input (message on stderr, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+PROG = "sphstudy analyze"
+
+#: Keys of the human-readable table, in order, with their units.
+TABLE_KEYS = (
+    "f_peak_hz", "f_resolution_hz", "phase_rad", "phase_uncertainty_rad", "coherence", "symmetry",
+    "mode", "mode_symmetric_share", "mode_antisymmetric_share", "wave_speed_m_s",
+    "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz",
+    "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
+    "n_probes", "n_samples", "sampling_rate_hz", "record_length_s",
+)  # fmt: skip
+
+
+def _positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="Analyse a probe file (netCDF, see the probe schema): spectra, symmetry, "
+        "jet mode, wave speed, wavelength, POD of images, velocity profiles.",
+    )
+    parser.add_argument("file", metavar="FILE", help="probe file (netCDF)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    parser.add_argument("--plots", metavar="DIR", help="write PNG plots (spectrum, profiles, POD modes) in DIR")
+    parser.add_argument("--fmin", type=_positive_float, metavar="HZ", help="lowest frequency of interest, Hz")
+    parser.add_argument("--fmax", type=_positive_float, metavar="HZ", help="highest frequency of interest, Hz")
+    parser.add_argument("--nperseg", type=int, metavar="N", help="Welch segment, samples (default: record / 4)")
+    parser.add_argument(
+        "--liquid-diameter", type=_positive_float, default=2e-3, metavar="M",
+        help="liquid diameter D_l, metres (default 0.002); symmetry and mode use the pair nearest 2 D_l",
+    )  # fmt: skip
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``sphstudy analyze``; return the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse already printed usage/help; hand back its code
+        return exc.code if isinstance(exc.code, int) else 2
+
+    from .plots import write_plots
+    from .schema import load_probes
+    from .summary import analyze
+
+    spectral = dict(nperseg=args.nperseg, f_min_hz=args.fmin, f_max_hz=args.fmax)
+    try:
+        dataset = load_probes(args.file, min_frequency_hz=args.fmin)
+        result = analyze(dataset, liquid_diameter_m=args.liquid_diameter, **spectral)
+        if args.plots:
+            reference = tuple(result["reference_probes"])
+            written = write_plots(dataset, args.plots, reference_probes=reference, **spectral)
+            result["plots"] = [str(path) for path in written]
+    except (OSError, ValueError) as exc:  # bad input: ProbeSchemaError is a ValueError
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+
+    if args.json:
+        print(json.dumps(result, allow_nan=False))
+    else:
+        print(format_table(result))
+    return 0
+
+
+def format_table(result: dict) -> str:
+    """The result as aligned ``key  value`` lines (``n/a`` for None)."""
+    lines = [f"{key:<30} {_format_value(result.get(key))}" for key in TABLE_KEYS]
+    if result.get("profiles"):
+        n_points = len(result["profiles"]["line_y_m"])
+        lines.append(f"{'profiles':<30} {n_points} points on the LDA line (values with --json)")
+    lines += [f"{'plot':<30} {path}" for path in result.get("plots", [])]
+    lines += [f"{'note':<30} {note}" for note in result.get("notes", [])]
+    return "\n".join(lines)
+
+
+def _format_value(value) -> str:
+    if value is None:
+        return "n/a"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

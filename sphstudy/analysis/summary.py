@@ -1,0 +1,185 @@
+"""The full analysis of a probe file, as one JSON-ready dict."""
+
+from __future__ import annotations
+
+import math
+from os import PathLike
+
+import numpy as np
+import xarray as xr
+
+from .modes import MIN_SHARE, jet_mode
+from .pairing import line_stations, top_bottom_pairs
+from .pod import snapshot_pod
+from .profiles import velocity_profiles
+from .schema import load_probes, sampling_interval_s
+from .spectra import cross_spectrum
+from .symmetry import (
+    DOWNSTREAM_DIAMETERS,
+    LIQUID_DIAMETER_M,
+    MAX_PHASE_DEVIATION_RAD,
+    MIN_COHERENCE,
+    pair_symmetry,
+)
+from .waves import wave_speed
+
+
+def analyze(
+    source: str | PathLike | xr.Dataset,
+    *,
+    liquid_diameter_m: float = LIQUID_DIAMETER_M,
+    downstream_diameters: float = DOWNSTREAM_DIAMETERS,
+    nperseg: int | None = None,
+    f_min_hz: float | None = None,
+    f_max_hz: float | None = None,
+    max_phase_deviation_rad: float = MAX_PHASE_DEVIATION_RAD,
+    min_coherence: float = MIN_COHERENCE,
+    min_share: float = MIN_SHARE,
+) -> dict:
+    """Run every analysis the data allows and return plain Python values.
+
+    ``source`` is a probe file path or Dataset (validated here).  The reference
+    spectrum is the cross-spectrum of the top/bottom pair nearest
+    ``downstream_diameters * liquid_diameter_m`` (metres) downstream; without
+    any pair, of the first two probes on the wave-speed line; with a single
+    probe, its auto-spectrum.  Its peak ``f_peak_hz`` is where the wave phases
+    are read.  Quantities that the data cannot give are ``None``.
+
+    Keys (units in the names): ``f_peak_hz``, ``f_resolution_hz``, ``phase_rad``,
+    ``phase_uncertainty_rad``, ``coherence``, ``reference_probes``, ``symmetry``,
+    ``mode``, ``mode_symmetric_share``, ``mode_antisymmetric_share``,
+    ``mode_probe_x_m``, ``wave_speed_m_s``, ``wave_speed_uncertainty_m_s``,
+    ``wavelength_m``, ``wavelength_uncertainty_m``, ``wave_station_x_m``,
+    ``pod_f_hz``, ``pod_f_resolution_hz``, ``pod_wavelength_m``,
+    ``pod_wavelength_uncertainty_m``, ``pod_energy_fraction``, ``profiles`` and
+    the record description ``n_probes``, ``n_samples``, ``sampling_rate_hz``,
+    ``record_length_s``.
+    """
+    dataset = load_probes(source, min_frequency_hz=f_min_hz)
+    spectral = dict(nperseg=nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
+    x_target_m = downstream_diameters * liquid_diameter_m
+    dt = sampling_interval_s(dataset["time"].values)
+    result: dict = {
+        "n_probes": dataset.sizes["probe"],
+        "n_samples": dataset.sizes["time"],
+        "sampling_rate_hz": 1 / dt,
+        "record_length_s": dataset.sizes["time"] * dt,
+    }
+
+    notes: list[str] = []  # why a quantity is None
+    pairs = top_bottom_pairs(dataset)
+    try:
+        stations = line_stations(dataset)
+    except ValueError as exc:
+        stations = []
+        notes.append(f"wave speed: {exc}")
+    reference = reference_probes(dataset, x_target_m, pairs, stations)
+    liquid = dataset["liquid"]
+    spectrum = cross_spectrum(liquid.isel(probe=reference[0]), liquid.isel(probe=reference[1]), **spectral)
+    result.update(
+        f_peak_hz=spectrum.attrs["f_peak_hz"],
+        f_resolution_hz=spectrum.attrs["f_resolution_hz"],
+        phase_rad=spectrum.attrs["phase_rad"],
+        phase_uncertainty_rad=spectrum.attrs["phase_uncertainty_rad"],
+        coherence=spectrum.attrs["coherence_at_peak"],
+        reference_probes=list(reference),
+        symmetry=None,
+        mode=None,
+        mode_symmetric_share=None,
+        mode_antisymmetric_share=None,
+        mode_probe_x_m=None,
+    )
+    if pairs:
+        symmetry = pair_symmetry(
+            dataset,
+            reference,
+            max_phase_deviation_rad=max_phase_deviation_rad,
+            min_coherence=min_coherence,
+            **spectral,
+        )
+        mode = jet_mode(dataset, reference, min_share=min_share)
+        result.update(
+            symmetry=symmetry.symmetry,
+            mode=mode.mode,
+            mode_symmetric_share=mode.symmetric_share,
+            mode_antisymmetric_share=mode.antisymmetric_share,
+            mode_probe_x_m=mode.probe_x_m,
+        )
+    else:
+        notes.append("symmetry and mode: no top/bottom pair (same probe_x, probe_y of opposite sign)")
+
+    result.update(
+        wave_speed_m_s=None,
+        wave_speed_uncertainty_m_s=None,
+        wavelength_m=None,
+        wavelength_uncertainty_m=None,
+        wave_station_x_m=None,
+    )
+    if len(stations) >= 2:
+        try:
+            wave = wave_speed(dataset, f_hz=result["f_peak_hz"], stations=stations, **spectral)
+        except ValueError as exc:  # e.g. no phase lag: report, keep the other results
+            notes.append(f"wave speed: {exc}")
+        else:
+            result.update(
+                wave_speed_m_s=wave.wave_speed_m_s,
+                wave_speed_uncertainty_m_s=wave.wave_speed_uncertainty_m_s,
+                wavelength_m=wave.wavelength_m,
+                wavelength_uncertainty_m=wave.wavelength_uncertainty_m,
+                wave_station_x_m=list(wave.station_x_m),
+            )
+    elif stations:
+        notes.append("wave speed: need at least two probes on a line along x")
+
+    result.update(
+        pod_f_hz=None,
+        pod_f_resolution_hz=None,
+        pod_wavelength_m=None,
+        pod_wavelength_uncertainty_m=None,
+        pod_energy_fraction=None,
+    )
+    if "image" in dataset:
+        # nperseg counts probe samples, not frames: the image spectra keep their default.
+        pod = snapshot_pod(dataset, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
+        result.update(
+            pod_f_hz=float(pod["peak_frequency"].values[0]),
+            pod_f_resolution_hz=pod.attrs["f_resolution_hz"],
+            pod_wavelength_m=pod.attrs["wavelength_m"],
+            pod_wavelength_uncertainty_m=pod.attrs["wavelength_uncertainty_m"],
+            pod_energy_fraction=[float(v) for v in pod["energy_fraction"].values[:4]],
+        )
+
+    result["profiles"] = None
+    if "u" in dataset:
+        profiles = velocity_profiles(dataset)
+        result["profiles"] = {
+            "line_y_m": profiles["line_y"].values.tolist(),
+            **{f"{name}_m_s": profiles[name].values.tolist() for name in ("u_mean", "u_rms", "v_mean", "v_rms")},
+        }
+    result["notes"] = notes
+    return json_ready(result)
+
+
+def reference_probes(
+    dataset: xr.Dataset, x_target_m: float, pairs: list[tuple[int, int]], stations: list[int]
+) -> tuple[int, int]:
+    """The probe pair whose cross-spectrum gives the headline frequency (see :func:`analyze`)."""
+    if pairs:
+        x = dataset["probe_x"].values
+        return min(pairs, key=lambda pair: abs(x[pair[0]] - x_target_m))
+    if len(stations) >= 2:
+        return stations[0], stations[1]
+    return 0, 0
+
+
+def json_ready(value):
+    """``value`` with numpy scalars turned into Python ones and NaN/inf into None."""
+    if isinstance(value, dict):
+        return {key: json_ready(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_ready(item) for item in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value

@@ -1,0 +1,27 @@
+"""The validation cases by name, as `sphstudy validate NAME` knows them."""
+
+from __future__ import annotations
+
+from importlib import import_module
+
+from .validation_result import ValidationResult
+
+# name -> (module, default resolution, what n counts)
+VALIDATION_CASES = {
+    "poiseuille": ("poiseuille", 20, "particles across the channel width"),
+    "couette": ("couette", 20, "particles across the channel width"),
+    "taylor_green": ("taylor_green", 50, "particles along the periodic box side"),
+    "hydrostatic": ("hydrostatic", 20, "particles over the column height"),
+}
+
+
+def run_validation(name: str, n: int | None = None, threads: int | None = None, **options) -> ValidationResult:
+    """Runs validation case `name` at resolution `n` (its default if None)."""
+    if name not in VALIDATION_CASES:
+        raise ValueError(f"unknown validation case {name!r}: allowed {', '.join(VALIDATION_CASES)}")
+    module, default_n, _ = VALIDATION_CASES[name]
+    n = default_n if n is None else int(n)
+    if n < 4 or n > 4000:
+        raise ValueError(f"n = {n} is out of range for {name}: allowed [4, 4000]")
+    mod = import_module(f".{module}", __package__)
+    return mod.run(n=n, threads=threads, **options)

@@ -1,0 +1,189 @@
+"""Scene descriptions: frozen dataclasses validated when built.
+
+Every parameter is declared once, with its unit and allowed range; a violation raises
+``ValueError`` naming the field, the value and the range, before anything is computed.
+The user's config is never mutated: derived quantities live in :mod:`sphstudy.derived`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+import numpy as np
+
+KERNELS = ("quintic", "wendland_c2")
+VISCOSITIES = ("macia2011", "morris1997")
+LATTICES = ("square", "hex")
+KIND_CODES = {"fluid": 0, "wall": 1, "slip_wall": 2, "inflow": 3, "outflow": 4}
+
+
+def _check_range(owner: str, name: str, value: float, lo: float | None = None, hi: float | None = None,
+                 lo_open: bool = False, unit: str = "") -> None:
+    """Raise ValueError naming ``owner.name`` if value is not finite or outside [lo, hi]."""
+    bad = not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(float(value)))
+    if not bad and lo is not None:
+        bad = value <= lo if lo_open else value < lo
+    if not bad and hi is not None:
+        bad = value > hi
+    if bad:
+        left = "(" if lo_open else "["
+        lo_s = "-inf" if lo is None else f"{lo:g}"
+        hi_s = "inf" if hi is None else f"{hi:g}"
+        u = f" {unit}" if unit else ""
+        raise ValueError(f"{owner}.{name} = {value!r}{u} is out of range: allowed {left}{lo_s}, {hi_s}]{u}")
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A fluid phase with its Tait equation of state (paper Eq. 8)."""
+
+    name: str
+    rho0: float  # reference density [kg/m^3]
+    c: float  # (artificial) speed of sound [m/s]
+    mu: float  # dynamic viscosity [Pa s]
+    gamma: float = 7.0  # polytropic exponent [-]
+    sigma: float = 0.0  # surface tension coefficient [N/m]
+
+    def __post_init__(self) -> None:
+        owner = f"Phase({self.name!r})"
+        if not self.name:
+            raise ValueError("Phase.name must be a non-empty string")
+        _check_range(owner, "rho0", self.rho0, 0, None, lo_open=True, unit="kg/m^3")
+        _check_range(owner, "c", self.c, 0, None, lo_open=True, unit="m/s")
+        _check_range(owner, "mu", self.mu, 0, None, unit="Pa s")
+        _check_range(owner, "gamma", self.gamma, 1, 20)
+        _check_range(owner, "sigma", self.sigma, 0, None, unit="N/m")
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Discretisation choices; the defaults are the paper's."""
+
+    kernel: str = "quintic"
+    support_over_dx: float = 3.0  # kernel cut-off radius / dx (the paper's h = 3 dx)
+    # eta of Eq. 7 in units of the smoothing length h_s (support / 3 for the quintic). It only
+    # guards r -> 0, which particles kept apart by pressure never reach; the paper's 0.1 h
+    # lowers the effective viscosity by about 0.5 % (0.1 h_s) to 8 % (0.1 x the 3 dx support),
+    # measured on the poiseuille case, so the default is 0.01 h_s.
+    eta_over_h: float = 0.01
+    viscosity: str = "macia2011"  # the paper's Eq. 7 (K = 8), or Morris et al. 1997
+    viscous_K: float = 8.0  # Eq. 7 prefactor, 2 (d + 2) in 2D
+    cfl_acoustic: float = 0.25  # dt <= C h_s / (c + |u|max)
+    cfl_viscous: float = 0.125  # dt <= C h_s^2 / nu
+    cfl_force: float = 0.25  # dt <= C sqrt(h_s / |a|max)
+    # Particle shifting coefficient A (beyond the paper; 0 = off and compiled out):
+    # dr = -A h_s |u|max dt sum_b V_b grad W_ab after each step.
+    shifting: float = 0.0
+    reorder_interval: int = 16  # least steps between reorderings by cell (0: never)
+    neighbor_skin: float = 0.3  # Verlet skin of the neighbour lists [dx]
+    max_speed: float = 0.0  # blow-up threshold [m/s]; 0: 10 x the largest speed of sound
+
+    def __post_init__(self) -> None:
+        if self.kernel not in KERNELS:
+            raise ValueError(f"Numerics.kernel = {self.kernel!r} is unknown: allowed {', '.join(KERNELS)}")
+        if self.viscosity not in VISCOSITIES:
+            raise ValueError(f"Numerics.viscosity = {self.viscosity!r} is unknown: allowed {', '.join(VISCOSITIES)}")
+        _check_range("Numerics", "support_over_dx", self.support_over_dx, 1.5, 6.0)
+        _check_range("Numerics", "eta_over_h", self.eta_over_h, 0.0, 1.0)
+        _check_range("Numerics", "viscous_K", self.viscous_K, 0.0, None, lo_open=True)
+        for name in ("cfl_acoustic", "cfl_viscous", "cfl_force"):
+            _check_range("Numerics", name, getattr(self, name), 0.0, 1.0, lo_open=True)
+        _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
+        _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
+        _check_range("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)
+        _check_range("Numerics", "max_speed", self.max_speed, 0.0, None, unit="m/s")
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """Everything the solver needs: geometry, phases, particles, forcing and numerics.
+
+    Particle arrays: ``positions`` and ``velocities`` (n, 2) in m and m/s; ``phase`` (n,) an index
+    into ``phases``; ``kind`` (n,) one of :data:`KIND_CODES`' values; ``density`` (n,) the density
+    each fluid particle should start at (masses are chosen so that the summation density of
+    Eq. 5 reproduces it; None means each phase's rho0); ``wall_velocity`` (n, 2) the prescribed
+    velocity of wall particles.
+    """
+
+    name: str
+    dx: float  # particle spacing [m]
+    domain_lo: tuple[float, float]  # [m]
+    domain_hi: tuple[float, float]  # [m]
+    phases: tuple[Phase, ...]
+    positions: np.ndarray
+    velocities: np.ndarray
+    phase: np.ndarray
+    kind: np.ndarray
+    periodic: tuple[bool, bool] = (False, False)
+    density: np.ndarray | None = None
+    wall_velocity: np.ndarray | None = None
+    p_back: float = 0.0  # background pressure [Pa]
+    body_force: tuple[float, float] = (0.0, 0.0)  # [m/s^2]
+    numerics: Numerics = field(default_factory=Numerics)
+    lattice: str = "square"  # initial arrangement ("square" or "hex"), sets the wall volume
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        o = f"Scene({self.name!r})"
+        _check_range(o, "dx", self.dx, 0.0, None, lo_open=True, unit="m")
+        if len(self.domain_lo) != 2 or len(self.domain_hi) != 2:
+            raise ValueError(f"{o}.domain_lo and domain_hi must be pairs (x, y) in m")
+        for d, axis in enumerate("xy"):
+            if not self.domain_hi[d] > self.domain_lo[d]:
+                raise ValueError(f"{o}.domain_hi[{axis}] = {self.domain_hi[d]} m must exceed "
+                                 f"domain_lo[{axis}] = {self.domain_lo[d]} m")
+            support = self.numerics.support_over_dx * self.dx
+            if self.periodic[d] and self.domain_hi[d] - self.domain_lo[d] < 3 * support:
+                raise ValueError(f"{o}: periodic length along {axis} is {self.domain_hi[d] - self.domain_lo[d]:g} m, "
+                                 f"must be >= 3 kernel supports = {3 * support:g} m")
+        if self.lattice not in LATTICES:
+            raise ValueError(f"{o}.lattice = {self.lattice!r} is unknown: allowed {', '.join(LATTICES)}")
+        if not self.phases:
+            raise ValueError(f"{o}.phases must name at least one phase")
+        n = len(self.positions)
+        self._check_array("positions", self.positions, (n, 2))
+        self._check_array("velocities", self.velocities, (n, 2))
+        self._check_array("phase", self.phase, (n,))
+        self._check_array("kind", self.kind, (n,))
+        if self.density is not None:
+            self._check_array("density", self.density, (n,))
+            if np.any(self.density <= 0):
+                i = int(np.argmax(self.density <= 0))
+                raise ValueError(f"{o}.density[{i}] = {self.density[i]} kg/m^3 must be > 0")
+        if self.wall_velocity is not None:
+            self._check_array("wall_velocity", self.wall_velocity, (n, 2))
+        bad = (self.phase < 0) | (self.phase >= len(self.phases))
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise ValueError(f"{o}.phase[{i}] = {self.phase[i]} is unknown: allowed 0..{len(self.phases) - 1} "
+                             f"({', '.join(p.name for p in self.phases)})")
+        bad = ~np.isin(self.kind, list(KIND_CODES.values()))
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise ValueError(f"{o}.kind[{i}] = {self.kind[i]} is unknown: allowed {KIND_CODES}")
+        lo, hi = np.asarray(self.domain_lo), np.asarray(self.domain_hi)
+        outside = np.any((self.positions < lo) | (self.positions > hi), axis=1)
+        if np.any(outside):
+            i = int(np.argmax(outside))
+            x, y = (float(v) for v in self.positions[i])
+            raise ValueError(f"{o}.positions[{i}] = ({x:g}, {y:g}) m is outside the domain "
+                             f"[{lo[0]:g}, {hi[0]:g}] x [{lo[1]:g}, {hi[1]:g}] m")
+        if not np.any(self.kind == KIND_CODES["fluid"]):
+            raise ValueError(f"{o} has no fluid particle")
+        _check_range(o, "p_back", self.p_back, 0.0, None, unit="Pa")
+        for d in range(2):
+            _check_range(o, f"body_force[{d}]", self.body_force[d], unit="m/s^2")
+
+    def _check_array(self, name: str, a: np.ndarray, shape: tuple[int, ...]) -> None:
+        if not isinstance(a, np.ndarray) or a.shape != shape:
+            got = getattr(a, "shape", type(a).__name__)
+            raise ValueError(f"Scene({self.name!r}).{name} must be an array of shape {shape}, got {got}")
+        if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
+            i = int(np.argmax(~np.isfinite(a).reshape(len(a), -1).all(axis=1)))
+            raise ValueError(f"Scene({self.name!r}).{name}[{i}] is not finite")
+
+    @property
+    def n_particles(self) -> int:
+        return len(self.positions)

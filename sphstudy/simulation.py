@@ -1,0 +1,218 @@
+"""A running simulation: the compiled solver behind a Python object with zero-copy views."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _core
+from .config import KIND_CODES, Scene
+from .eos import tait_density  # noqa: F401  (re-exported for scene builders)
+
+NumericalBlowUp = _core.NumericalBlowUp
+_KERNEL_KINDS = {"quintic": _core.KernelKind.QUINTIC, "wendland_c2": _core.KernelKind.WENDLAND_C2}
+
+
+def _solver_params(scene: Scene) -> _core.SolverParams:
+    p = _core.SolverParams()
+    p.domain_lo = tuple(map(float, scene.domain_lo))
+    p.domain_hi = tuple(map(float, scene.domain_hi))
+    p.periodic = tuple(map(bool, scene.periodic))
+    p.dx = float(scene.dx)
+    num = scene.numerics
+    p.kernel = _KERNEL_KINDS[num.kernel]
+    p.support_over_dx = num.support_over_dx
+    p.eta_over_h = num.eta_over_h
+    p.viscosity = {"macia2011": _core.ViscosityKind.MACIA2011, "morris1997": _core.ViscosityKind.MORRIS1997}[num.viscosity]
+    p.viscous_K = num.viscous_K
+    f = _core.TimeStepFactors()
+    f.acoustic, f.viscous, f.force = num.cfl_acoustic, num.cfl_viscous, num.cfl_force
+    p.dt_factors = f
+    p.reorder_interval = num.reorder_interval
+    p.shifting = num.shifting
+    p.neighbor_skin = num.neighbor_skin
+    p.max_speed = num.max_speed
+    p.p_back = float(scene.p_back)
+    p.body_force = tuple(map(float, scene.body_force))
+    return p
+
+
+def lattice_volume(scene: Scene) -> float:
+    """1 / sum_b W_ab over the scene's unbounded lattice of area dx^2 per particle [m^2] (Eq. 5)."""
+    num = scene.numerics
+    support = num.support_over_dx * scene.dx
+    k = int(np.ceil(num.support_over_dx)) + 2
+    i, j = np.meshgrid(np.arange(-k, k + 1), np.arange(-k, k + 1))
+    if scene.lattice == "hex":
+        a = scene.dx * (2.0 / np.sqrt(3.0)) ** 0.5
+        x, y = (i + 0.5 * (j % 2)) * a, j * a * np.sqrt(3.0) / 2.0
+    else:
+        x, y = i * scene.dx, j * scene.dx
+    r = np.ascontiguousarray(np.hypot(x, y).ravel())
+    w = _core.kernel_values(_KERNEL_KINDS[num.kernel], support, r[r < support], False)
+    return 1.0 / float(np.sum(w))
+
+
+class Simulation:
+    """Builds the solver for a :class:`~sphstudy.config.Scene` and advances it.
+
+    Field properties (``positions``, ``velocities``, ``density``, ``pressure``, ``phase``,
+    ``kind``, ``mass``, ``volume``, ``ids``) are NumPy views into the C++ arrays: no copy is
+    made, and writes go straight to the solver. The solver reorders particles by cell every
+    ``numerics.reorder_interval`` steps (``ids`` follow them), and a view is invalid once
+    the particle count changes: read the property again after that.
+    """
+
+    def __init__(self, scene: Scene, threads: int | None = None):
+        scene.validate()
+        if threads is not None:
+            if int(threads) < 1:
+                raise ValueError(f"threads = {threads} must be >= 1")
+            _core.set_num_threads(int(threads))
+        self.scene = scene
+        phases = [_core.Phase(ph.rho0, ph.c, ph.gamma, ph.mu) for ph in scene.phases]
+        self._solver = _core.Solver(_solver_params(scene), phases)
+        n = scene.n_particles
+        kind = scene.kind.astype(np.int32)
+        phase = scene.phase.astype(np.int32)
+        wall_vel = (np.zeros((n, 2)) if scene.wall_velocity is None
+                    else np.ascontiguousarray(scene.wall_velocity, dtype=np.float64))
+        rho0 = np.array([ph.rho0 for ph in scene.phases])[phase]
+        target = rho0 if scene.density is None else np.asarray(scene.density, dtype=np.float64)
+        vol_lattice = np.full(n, scene.dx**2)
+        self._solver.add_particles(
+            np.ascontiguousarray(scene.positions, dtype=np.float64),
+            np.ascontiguousarray(scene.velocities, dtype=np.float64),
+            np.ascontiguousarray(target * vol_lattice), vol_lattice, phase, kind, wall_vel)
+        # Masses from the summation volume (Eq. 5): the scene starts exactly at its target
+        # density, hence at its target pressure, with no start-up transient. The solver may
+        # reorder particles here, so targets are matched through the particle ids.
+        vol = np.asarray(self._solver.summation_volumes())
+        ids = self.ids
+        fluid = self.kind == KIND_CODES["fluid"]
+        mass = self.mass
+        mass[fluid] = target[ids[fluid]] * vol[fluid]
+        # Walls take the summation volume of an unbounded lattice (their own summation is
+        # truncated by the wall edge). Using dx^2 instead would leave a zeroth-order residue
+        # sum_b V_b grad W_ab != 0 beside the wall, which p_back turns into a spurious force.
+        v_wall = lattice_volume(scene)
+        self.volume[~fluid] = v_wall
+        mass[~fluid] = target[ids[~fluid]] * v_wall
+        self._solver.initialize()
+
+    # --- stepping -------------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        """Advances ``n`` steps of the adaptive time step."""
+        self._solver.run(int(n))
+
+    def advance_to(self, t_end: float) -> None:
+        """Advances to simulated time ``t_end`` [s]; the last step lands on it exactly."""
+        self._solver.advance_to(float(t_end))
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return self._solver.time
+
+    @property
+    def dt(self) -> float:
+        """The next time step [s]."""
+        return self._solver.dt
+
+    @property
+    def steps(self) -> int:
+        return self._solver.steps
+
+    @property
+    def dt_limits(self) -> dict:
+        """Each time-step limit [s] and which one binds."""
+        return self._solver.dt_limits
+
+    # --- zero-copy fields -----------------------------------------------------------------
+    @property
+    def positions(self) -> np.ndarray:
+        """(n, 2) positions [m] (view)."""
+        return self._solver.pos
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """(n, 2) velocities [m/s] (view)."""
+        return self._solver.vel
+
+    @property
+    def accelerations(self) -> np.ndarray:
+        """(n, 2) accelerations [m/s^2] (view)."""
+        return self._solver.acc
+
+    @property
+    def density(self) -> np.ndarray:
+        """(n,) density [kg/m^3] (view)."""
+        return self._solver.rho
+
+    @property
+    def pressure(self) -> np.ndarray:
+        """(n,) pressure [Pa] (view)."""
+        return self._solver.p
+
+    @property
+    def mass(self) -> np.ndarray:
+        """(n,) mass per unit depth [kg/m] (view)."""
+        return self._solver.mass
+
+    @property
+    def volume(self) -> np.ndarray:
+        """(n,) volume per unit depth [m^2] (view)."""
+        return self._solver.vol
+
+    @property
+    def phase(self) -> np.ndarray:
+        return self._solver.phase
+
+    @property
+    def kind(self) -> np.ndarray:
+        return self._solver.kind
+
+    @property
+    def ids(self) -> np.ndarray:
+        """(n,) particle ids: the index of each particle in the scene it was built from."""
+        return self._solver.id
+
+    @property
+    def fluid(self) -> np.ndarray:
+        """Boolean mask of fluid particles (a new array)."""
+        return self.kind == KIND_CODES["fluid"]
+
+    # --- diagnostics ----------------------------------------------------------------------
+    @property
+    def threads(self) -> int:
+        """OpenMP threads the solver runs on."""
+        return _core.get_max_threads()
+
+    @property
+    def n_particles(self) -> int:
+        return self._solver.size
+
+    @property
+    def mean_neighbors(self) -> float:
+        return self._solver.mean_neighbors
+
+    @property
+    def bytes_per_particle(self) -> int:
+        return self._solver.bytes_per_particle
+
+    def timers(self) -> dict:
+        """Wall-clock seconds spent per phase of the step since :meth:`reset_timers`."""
+        return dict(self._solver.timers())
+
+    def reset_timers(self) -> None:
+        self._solver.reset_timers()
+
+    def kinetic_energy(self) -> float:
+        """Kinetic energy of the fluid per unit depth [J/m]."""
+        return self._solver.kinetic_energy()
+
+    def max_speed(self) -> float:
+        return self._solver.max_fluid_speed()
+
+    def total_mass(self) -> float:
+        """Fluid mass per unit depth [kg/m]."""
+        return self._solver.total_fluid_mass()

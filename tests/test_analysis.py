@@ -1,0 +1,506 @@
+"""Known-answer tests of sphstudy.analysis on synthetic probe signals.
+
+Every signal is built here with a known frequency, phase, speed or wavelength;
+the analysis must recover it within the uncertainty it states itself:
+
+* frequencies: |f - f_true| <= f_resolution (the bin spacing; the true peak lies
+  within half a bin of the reported one unless noise moves it a bin);
+* phases, wavelengths: within 4 stated standard errors (a false failure has
+  probability ~6e-5 for a calibrated error; the calibration itself is tested by
+  Monte Carlo in test_phase_uncertainty_is_calibrated);
+* each test also checks that the stated uncertainty is small, so that a wide
+  error bar cannot make it pass.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphstudy.analysis import (
+    ProbeSchemaError,
+    analyze,
+    cross_spectrum,
+    jet_mode,
+    line_stations,
+    load_probes,
+    pair_symmetry,
+    snapshot_pod,
+    top_bottom_pairs,
+    validate_probes,
+    velocity_profiles,
+    wave_speed,
+)
+from sphstudy.analysis.cli import main
+
+FS_HZ = 20_000.0  # probe sampling rate
+N_SAMPLES = 8192  # 0.41 s record
+F_TRUE_HZ = 437.0  # deliberately not on a frequency bin
+UC_TRUE_M_S = 3.1
+STATIONS_M = np.array([2e-3, 4e-3, 6e-3, 8e-3])
+Y_PROBE_M = 0.5e-3
+CAMERA_FPS = 1200.0
+PIXEL_M = 143e-6
+
+
+def wrap(phase):
+    """Phase wrapped to (-pi, pi]."""
+    return math.atan2(math.sin(phase), math.cos(phase))
+
+
+def jet_dataset(*, bottom_sign=-1.0, noise=0.08, seed=0, n=N_SAMPLES, f_hz=F_TRUE_HZ, uc=UC_TRUE_M_S):
+    """Top/bottom probes at STATIONS_M carrying a wave x - u_c t with a 2nd harmonic.
+
+    ``bottom_sign`` -1: bottom in antiphase (flapping), +1: in phase (pulsating).
+    """
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) / FS_HZ
+    x = np.concatenate([STATIONS_M, STATIONS_M])
+    y = np.concatenate([np.full(4, Y_PROBE_M), np.full(4, -Y_PROBE_M)])
+    side = np.concatenate([np.ones(4), np.full(4, bottom_sign)])
+    phase = 2 * np.pi * f_hz * (t[:, None] - x[None, :] / uc)
+    wave = 0.25 * np.sin(phase) + 0.05 * np.sin(2 * phase + 0.3)
+    liquid = np.clip(0.5 + side * wave + noise * rng.standard_normal((n, 8)), 0, 1)
+    return xr.Dataset(
+        {"liquid": (("time", "probe"), liquid)},
+        coords={"time": ("time", t, {"units": "s"}), "probe_x": ("probe", x), "probe_y": ("probe", y)},
+    )
+
+
+def pair_dataset(top, bottom, x_m=4e-3):
+    """One top/bottom pair at x_m from two signals sampled at FS_HZ."""
+    t = np.arange(top.size) / FS_HZ
+    return xr.Dataset(
+        {"liquid": (("time", "probe"), np.stack([top, bottom], axis=1))},
+        coords={"time": t, "probe_x": ("probe", [x_m, x_m]), "probe_y": ("probe", [Y_PROBE_M, -Y_PROBE_M])},
+    )
+
+
+def blob_train_images(*, f_hz, uc, n_frames=240, n_rows=40, n_cols=200, noise=0.05, seed=0):
+    """Gaussian blobs shed at f_hz and convected at uc: wavelength uc / f_hz along the columns."""
+    rng = np.random.default_rng(seed)
+    frame_time = np.arange(n_frames) / CAMERA_FPS
+    wavelength = uc / f_hz
+    x = (np.arange(n_cols) + 0.5) * PIXEL_M
+    y = (np.arange(n_rows) - n_rows / 2 + 0.5) * PIXEL_M
+    # Distance to the nearest blob centre of the periodic train.
+    along = (x[None, None, :] - uc * frame_time[:, None, None] + wavelength / 2) % wavelength - wavelength / 2
+    image = np.exp(-(along**2) / (2 * (wavelength / 6) ** 2)) * np.exp(-(y[None, :, None] ** 2) / (2 * 1e-3**2))
+    image = image + noise * rng.standard_normal((n_frames, n_rows, n_cols))
+    attrs = {"pixel_size_x_m": PIXEL_M, "pixel_size_y_m": PIXEL_M}
+    return xr.Dataset(
+        {"image": (("frame", "row", "col"), image, attrs)},
+        coords={"frame_time": ("frame", frame_time, {"units": "s"})},
+    )
+
+
+def harmonic_signal(rng, n, f_hz=F_TRUE_HZ, noise=0.2):
+    t = np.arange(n) / FS_HZ
+    w = 2 * np.pi * f_hz * t
+    return 0.4 * np.sin(w) + 0.2 * np.sin(2 * w + 1.0) + 0.1 * np.sin(3 * w) + noise * rng.standard_normal(n)
+
+
+# --- spectra ---------------------------------------------------------------------------
+
+
+def test_peak_frequency_with_noise_and_harmonics():
+    rng = np.random.default_rng(1)
+    a, b = harmonic_signal(rng, N_SAMPLES), harmonic_signal(rng, N_SAMPLES)
+    spectrum = cross_spectrum(a, b, fs_hz=FS_HZ)
+    assert spectrum.attrs["f_resolution_hz"] == pytest.approx(FS_HZ / spectrum.attrs["nperseg"])
+    assert spectrum.attrs["f_resolution_hz"] < 0.03 * F_TRUE_HZ
+    assert abs(spectrum.attrs["f_peak_hz"] - F_TRUE_HZ) <= spectrum.attrs["f_resolution_hz"]
+    assert spectrum["frequency"].attrs["units"] == "Hz"
+    # DataArrays with a time coordinate give the same answer without fs_hz.
+    t = xr.DataArray(np.arange(N_SAMPLES) / FS_HZ, dims="time")
+    from_xarray = cross_spectrum(xr.DataArray(a, coords={"time": t}), xr.DataArray(b, coords={"time": t}))
+    assert from_xarray.attrs["f_peak_hz"] == spectrum.attrs["f_peak_hz"]
+
+
+def test_band_limits_select_the_harmonic():
+    rng = np.random.default_rng(2)
+    a = harmonic_signal(rng, N_SAMPLES)
+    spectrum = cross_spectrum(a, a, fs_hz=FS_HZ, f_min_hz=1.5 * F_TRUE_HZ)
+    assert abs(spectrum.attrs["f_peak_hz"] - 2 * F_TRUE_HZ) <= spectrum.attrs["f_resolution_hz"]
+
+
+@pytest.mark.parametrize("n", [400, 1600, 6400])
+def test_resolution_of_short_records(n):
+    """One FFT of the whole record (the paper's method): resolution = 1 / record length."""
+    rng = np.random.default_rng(n)
+    a, b = harmonic_signal(rng, n, noise=0.05), harmonic_signal(rng, n, noise=0.05)
+    spectrum = cross_spectrum(a, b, fs_hz=FS_HZ, nperseg=n)
+    resolution = spectrum.attrs["f_resolution_hz"]
+    assert resolution == pytest.approx(1 / (n / FS_HZ))
+    assert abs(spectrum.attrs["f_peak_hz"] - F_TRUE_HZ) <= resolution
+    # A single segment has coherence 1 by construction: reported as unknown.
+    assert math.isnan(spectrum.attrs["coherence_at_peak"])
+    assert math.isnan(spectrum.attrs["phase_uncertainty_rad"])
+
+
+def test_phase_uncertainty_is_calibrated():
+    """b(t) = a(t - tau): phase = -2 pi f tau, and the stated error is a true standard error."""
+    tau_s = 3e-4
+    t = np.arange(N_SAMPLES) / FS_HZ
+    z = []
+    for seed in range(300):
+        rng = np.random.default_rng(seed)
+        a = 0.2 * np.sin(2 * np.pi * F_TRUE_HZ * t) + 0.3 * rng.standard_normal(t.size)
+        b = 0.2 * np.sin(2 * np.pi * F_TRUE_HZ * (t - tau_s)) + 0.3 * rng.standard_normal(t.size)
+        spectrum = cross_spectrum(a, b, fs_hz=FS_HZ)
+        error = wrap(spectrum.attrs["phase_rad"] + 2 * np.pi * F_TRUE_HZ * tau_s)
+        z.append(error / spectrum.attrs["phase_uncertainty_rad"])
+    z = np.array(z)
+    # 300 draws: the sample std of z is known to ~4 %, its mean to ~0.06 (bounds ~3.5 sigma).
+    assert abs(z.mean()) < 0.2
+    assert 0.85 < z.std() < 1.15
+
+
+# --- pairing ---------------------------------------------------------------------------
+
+
+def test_pairing_convention_on_shuffled_probes():
+    x = np.array([4e-3, 2e-3, 2e-3, 4e-3, 6e-3, 2e-3, 6e-3, 3e-3])
+    y = np.array([-0.5e-3, 0.5e-3, 0.0, 0.5e-3, 0.5e-3, -0.5e-3, -1.0e-3, -0.5e-3])
+    ds = xr.Dataset(
+        {"liquid": (("time", "probe"), np.zeros((4, x.size)))},
+        coords={"time": np.arange(4) / FS_HZ, "probe_x": ("probe", x), "probe_y": ("probe", y)},
+    )
+    # Same x, opposite signs; the axis probe (2) and the lone bottom probe at 3 mm (7) stay unpaired.
+    assert top_bottom_pairs(ds) == [(1, 5), (3, 0), (4, 6)]
+    # The wave-speed line: the most populated line with y >= 0 (the top line), sorted by x.
+    assert line_stations(ds) == [1, 3, 4]
+
+
+# --- symmetry and mode -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("bottom_sign", "expected", "true_phase"), [(1.0, "varicose", 0.0), (-1.0, "sinusoidal", np.pi)]
+)
+def test_symmetry_of_in_phase_and_antiphase_pairs(bottom_sign, expected, true_phase):
+    result = pair_symmetry(jet_dataset(bottom_sign=bottom_sign, noise=0.15))
+    assert result.symmetry == expected
+    assert result.probe_x_m == pytest.approx(4e-3)  # the pair nearest 2 D_l = 4 mm
+    assert result.phase_uncertainty_rad < 0.05
+    assert abs(wrap(result.phase_rad - true_phase)) <= 4 * result.phase_uncertainty_rad
+    assert result.coherence > 0.9
+    assert abs(result.f_peak_hz - F_TRUE_HZ) <= result.f_resolution_hz
+
+
+def test_symmetry_undetermined_in_quadrature_or_incoherent():
+    rng = np.random.default_rng(3)
+    t = np.arange(N_SAMPLES) / FS_HZ
+    w = 2 * np.pi * F_TRUE_HZ * t
+
+    def noise():
+        return 0.05 * rng.standard_normal(t.size)
+
+    quadrature = pair_symmetry(pair_dataset(0.5 + 0.3 * np.sin(w) + noise(), 0.5 + 0.3 * np.cos(w) + noise()))
+    assert quadrature.symmetry == "undetermined"
+    assert abs(abs(quadrature.phase_rad) - np.pi / 2) < 0.1
+    incoherent = pair_symmetry(pair_dataset(0.5 + 2 * noise(), 0.5 + 2 * noise()))
+    assert incoherent.coherence < incoherent.min_coherence
+    assert incoherent.symmetry == "undetermined"
+
+
+def _mode_pair(symmetric_amplitude, antisymmetric_amplitude, noise=0.05, seed=4):
+    rng = np.random.default_rng(seed)
+    t = np.arange(N_SAMPLES) / FS_HZ
+    s = symmetric_amplitude * np.sin(2 * np.pi * F_TRUE_HZ * t)
+    a = antisymmetric_amplitude * np.sin(2 * np.pi * 611.0 * t)
+    top = 0.5 + s + a + noise * rng.standard_normal(t.size)
+    bottom = 0.5 + s - a + noise * rng.standard_normal(t.size)
+    # Expected energies: var of a sinusoid A^2/2; independent noise adds noise^2/2 to each part.
+    expected_symmetric_share = (symmetric_amplitude**2 / 2 + noise**2 / 2) / (
+        (symmetric_amplitude**2 + antisymmetric_amplitude**2) / 2 + noise**2
+    )
+    return pair_dataset(top, bottom), expected_symmetric_share
+
+
+@pytest.mark.parametrize(
+    ("symmetric_amplitude", "antisymmetric_amplitude", "expected"),
+    [(0.2, 0.0, "pulsating"), (0.0, 0.2, "flapping"), (0.15, 0.15, "Puls./Flap.")],
+)
+def test_jet_mode_from_symmetric_and_antisymmetric_energy(symmetric_amplitude, antisymmetric_amplitude, expected):
+    ds, expected_share = _mode_pair(symmetric_amplitude, antisymmetric_amplitude)
+    result = jet_mode(ds)
+    assert result.mode == expected
+    # Sample variances over 8192 samples: relative error ~ sqrt(2/N) = 1.6 %, so 0.02 absolute on a share.
+    assert result.symmetric_share == pytest.approx(expected_share, abs=0.02)
+    assert result.symmetric_share + result.antisymmetric_share == pytest.approx(1.0)
+
+
+def test_jet_mode_threshold_is_a_parameter():
+    ds, expected_share = _mode_pair(0.2, 0.0)  # antisymmetric share = noise only, ~0.06
+    assert 0.03 < 1 - expected_share < 0.1
+    assert jet_mode(ds, min_share=0.25).mode == "pulsating"
+    assert jet_mode(ds, min_share=0.03).mode == "Puls./Flap."
+    with pytest.raises(ValueError, match="min_share"):
+        jet_mode(ds, min_share=0.7)
+
+
+# --- wave speed ------------------------------------------------------------------------
+
+
+def test_wave_speed_and_wavelength_of_a_travelling_wave():
+    result = wave_speed(validate_probes(jet_dataset(noise=0.15)))
+    assert result.stations == (0, 1, 2, 3)  # the top line, not the antiphase bottom probes
+    assert abs(result.f_hz - F_TRUE_HZ) <= result.f_resolution_hz
+    true_wavelength = UC_TRUE_M_S / F_TRUE_HZ
+    # u_c carries the frequency resolution (2 % here); lambda only the phase error.
+    assert result.wave_speed_uncertainty_m_s < 0.05 * UC_TRUE_M_S
+    assert abs(result.wave_speed_m_s - UC_TRUE_M_S) <= result.wave_speed_uncertainty_m_s
+    assert result.wavelength_uncertainty_m < 0.02 * true_wavelength
+    assert abs(result.wavelength_m - true_wavelength) <= 4 * result.wavelength_uncertainty_m
+    # Each pair's time lag is dx / u_c (2 mm / 3.1 m/s = 0.645 ms) within the frequency resolution.
+    for lag in result.time_lag_s:
+        assert lag == pytest.approx(2e-3 / UC_TRUE_M_S, rel=result.f_resolution_hz / result.f_hz)
+
+
+def test_wavelength_error_shrinks_with_noise():
+    noisy = wave_speed(jet_dataset(noise=0.3, seed=5))
+    clean = wave_speed(jet_dataset(noise=0.05, seed=5))
+    assert clean.wavelength_uncertainty_m < noisy.wavelength_uncertainty_m / 3
+
+
+# --- POD -------------------------------------------------------------------------------
+
+
+def test_pod_of_moving_blobs_recovers_frequency_and_wavelength():
+    f_hz, uc = 137.0, 1.1
+    pod = snapshot_pod(blob_train_images(f_hz=f_hz, uc=uc))
+    fractions = pod["energy_fraction"].values
+    assert np.all(np.diff(fractions) <= 0)
+    assert fractions[0] + fractions[1] > 0.8  # a travelling wave: a sine/cosine mode pair
+    norms = np.sqrt((pod["spatial_mode"] ** 2).sum(("row", "col"))).values
+    np.testing.assert_allclose(norms, 1.0, rtol=1e-10)
+    assert abs(pod["peak_frequency"].values[0] - f_hz) <= pod.attrs["f_resolution_hz"]
+    assert abs(pod["peak_frequency"].values[1] - f_hz) <= pod.attrs["f_resolution_hz"]
+    true_wavelength = uc / f_hz  # 8.0 mm, 3.6 wavelengths across the 28.6 mm image
+    # Stated uncertainty = wavenumber resolution 1 / width: lambda / 3.6 here.
+    assert pod.attrs["wavelength_uncertainty_m"] == pytest.approx(pod.attrs["wavelength_m"] / 3.56, rel=0.05)
+    assert abs(pod.attrs["wavelength_m"] - true_wavelength) <= pod.attrs["wavelength_uncertainty_m"]
+    # The zero-padded peak does much better for a single wave (< 1 % in trials; a bin-only peak is off by 11 % here).
+    assert pod.attrs["wavelength_m"] == pytest.approx(true_wavelength, rel=0.03)
+
+
+def test_method_of_snapshots_matches_direct_svd():
+    images = blob_train_images(f_hz=137.0, uc=1.1, n_frames=60, n_rows=8, n_cols=50)
+    pod = snapshot_pod(images, n_modes=6)
+    snapshots = images["image"].values.reshape(60, -1)
+    _, singular, right = np.linalg.svd(snapshots - snapshots.mean(axis=0), full_matrices=False)
+    np.testing.assert_allclose(pod["energy"].values, singular[:6] ** 2 / 60, rtol=1e-9)
+    for k in range(6):  # equal up to the arbitrary SVD sign
+        mode = pod["spatial_mode"].values[k].ravel()
+        np.testing.assert_allclose(abs(mode @ right[k]), 1.0, rtol=1e-8)
+
+
+# --- profiles --------------------------------------------------------------------------
+
+
+def test_velocity_profiles_mean_and_rms():
+    rng = np.random.default_rng(6)
+    line_y = np.linspace(-3e-3, 3e-3, 7)
+    u_mean = 20 * (1 - (line_y / 4e-3) ** 2)
+    u_rms = 2 + np.abs(line_y) / 1e-3
+    v_mean, v_rms = 0.5 * line_y / 3e-3, np.full(7, 1.0)
+    ds = jet_dataset().assign_coords(line_y=("line_point", line_y))
+    ds["u"] = (("time", "line_point"), u_mean + u_rms * rng.standard_normal((N_SAMPLES, 7)))
+    ds["v"] = (("time", "line_point"), v_mean + v_rms * rng.standard_normal((N_SAMPLES, 7)))
+    profiles = velocity_profiles(validate_probes(ds))
+    # 4 standard errors of a sample mean (rms / sqrt(N)) and a sample std (rms / sqrt(2N)).
+    for name, mean, rms in (("u", u_mean, u_rms), ("v", v_mean, v_rms)):
+        assert profiles[f"{name}_mean"].attrs["units"] == "m/s"
+        assert np.all(np.abs(profiles[f"{name}_mean"].values - mean) <= 4 * rms / math.sqrt(N_SAMPLES))
+        assert np.all(np.abs(profiles[f"{name}_rms"].values - rms) <= 4 * rms / math.sqrt(2 * N_SAMPLES))
+    assert profiles["line_y"].attrs["units"] == "m"
+
+
+# --- schema ----------------------------------------------------------------------------
+
+
+def _with_images(ds):
+    return ds.merge(blob_train_images(f_hz=137.0, uc=1.1, n_frames=16, n_rows=4, n_cols=16))
+
+
+def _nonuniform(ds):
+    t = ds["time"].values.copy()
+    t[100:] += 0.5 / FS_HZ
+    return ds.assign_coords(time=t)
+
+
+def _nan_liquid(ds):
+    liquid = ds["liquid"].values.copy()
+    liquid[10, 3] = np.nan
+    return ds.assign(liquid=(("time", "probe"), liquid))
+
+
+def _velocity_without_line_y(ds):
+    zeros = np.zeros((ds.sizes["time"], 3))
+    return ds.assign(u=(("time", "line_point"), zeros), v=(("time", "line_point"), zeros))
+
+
+def _nan_velocity(ds):
+    u = np.zeros((ds.sizes["time"], 3))
+    u[5, 1] = np.nan
+    return ds.assign_coords(line_y=("line_point", [0.0, 1e-3, 2e-3])).assign(
+        u=(("time", "line_point"), u), v=(("time", "line_point"), np.zeros_like(u))
+    )
+
+
+def _image_without_pixel_size(ds):
+    ds = _with_images(ds)
+    ds["image"].attrs.pop("pixel_size_x_m")
+    return ds
+
+
+def _nonuniform_frames(ds):
+    ds = _with_images(ds)
+    frame_time = ds["frame_time"].values.copy()
+    frame_time[-1] += 0.5 / CAMERA_FPS
+    return ds.assign_coords(frame_time=("frame", frame_time))
+
+
+SCHEMA_VIOLATIONS = {
+    "missing liquid": (lambda ds: ds.drop_vars("liquid"), "liquid", "missing"),
+    "missing probe_x": (lambda ds: ds.drop_vars("probe_x"), "probe_x", "missing"),
+    "missing probe_y": (lambda ds: ds.drop_vars("probe_y"), "probe_y", "missing"),
+    "missing time coordinate": (lambda ds: ds.drop_vars("time"), "time", "missing"),
+    "time in milliseconds": (
+        lambda ds: ds.assign_coords(time=("time", ds["time"].values * 1e3, {"units": "ms"})),
+        "time",
+        "seconds",
+    ),
+    "non-uniform sampling": (_nonuniform, "time", "non-uniform"),
+    "NaN in liquid": (_nan_liquid, "liquid", "NaN"),
+    "liquid above 1": (lambda ds: ds.assign(liquid=ds["liquid"] + 1.0), "liquid", "[0, 1]"),
+    "liquid without probe dim": (lambda ds: ds.assign(liquid=ds["liquid"].isel(probe=0)), "liquid", "dimensions"),
+    "u without line_y": (_velocity_without_line_y, "line_y", "missing"),
+    "NaN in u": (_nan_velocity, "u", "NaN"),
+    "image without pixel size": (_image_without_pixel_size, "image.pixel_size_x_m", "pixel size"),
+    "non-uniform frames": (_nonuniform_frames, "frame_time", "non-uniform"),
+}
+
+
+@pytest.mark.parametrize("case", SCHEMA_VIOLATIONS)
+def test_schema_violation_names_the_variable(case):
+    mutate, variable, words = SCHEMA_VIOLATIONS[case]
+    with pytest.raises(ProbeSchemaError) as caught:
+        validate_probes(mutate(jet_dataset(n=1024)))
+    assert isinstance(caught.value, ValueError)
+    assert caught.value.variable == variable
+    assert repr(variable) in str(caught.value) and words in str(caught.value)
+
+
+def test_record_shorter_than_one_period_of_the_lowest_frequency():
+    ds = jet_dataset(n=1024)  # 51.2 ms
+    validate_probes(ds, min_frequency_hz=20.0)  # 50 ms period: fits
+    with pytest.raises(ProbeSchemaError, match="fewer than one period") as caught:
+        validate_probes(ds, min_frequency_hz=10.0)
+    assert caught.value.variable == "time"
+
+
+def test_valid_dataset_passes_and_is_normalised():
+    ds = _with_images(jet_dataset(n=1024)).transpose("probe", "time", ...)
+    out = validate_probes(ds)
+    assert out["liquid"].dims == ("time", "probe")
+    assert out["time"].dtype == np.float64 and out["image"].attrs["pixel_size_x_m"] == PIXEL_M
+
+
+def test_analyze_without_pairs_reports_why():
+    ds = jet_dataset().isel(probe=[0, 1, 2, 3])  # top line only
+    result = analyze(ds)
+    assert result["symmetry"] is None and result["mode"] is None
+    assert any("top/bottom pair" in note for note in result["notes"])
+    assert abs(result["wave_speed_m_s"] - UC_TRUE_M_S) <= result["wave_speed_uncertainty_m_s"]
+
+
+# --- command line ----------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def probe_file(tmp_path_factory):
+    """A complete probe file: flapping jet, LDA line, camera images of the same wave."""
+    rng = np.random.default_rng(7)
+    ds = jet_dataset(noise=0.1)
+    line_y = np.linspace(-2e-3, 2e-3, 5)
+    ds = ds.assign_coords(line_y=("line_point", line_y))
+    ds["u"] = (("time", "line_point"), 15 + rng.standard_normal((N_SAMPLES, 5)))
+    ds["v"] = (("time", "line_point"), rng.standard_normal((N_SAMPLES, 5)))
+    ds = ds.merge(blob_train_images(f_hz=F_TRUE_HZ, uc=UC_TRUE_M_S, n_frames=120, n_rows=16, n_cols=128))
+    path = tmp_path_factory.mktemp("probes") / "probes.nc"
+    ds.to_netcdf(path)
+    return path
+
+
+def test_cli_json_and_plots(probe_file, tmp_path, capsys):
+    plots = tmp_path / "plots"
+    assert main([str(probe_file), "--json", "--plots", str(plots)]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert abs(result["f_peak_hz"] - F_TRUE_HZ) <= result["f_resolution_hz"]
+    assert result["symmetry"] == "sinusoidal" and result["mode"] == "flapping"
+    assert abs(wrap(result["phase_rad"] - np.pi)) <= 4 * result["phase_uncertainty_rad"]
+    assert abs(result["wave_speed_m_s"] - UC_TRUE_M_S) <= result["wave_speed_uncertainty_m_s"]
+    assert abs(result["wavelength_m"] - UC_TRUE_M_S / F_TRUE_HZ) <= 4 * result["wavelength_uncertainty_m"]
+    assert abs(result["pod_f_hz"] - F_TRUE_HZ) <= result["pod_f_resolution_hz"]
+    assert abs(result["pod_wavelength_m"] - UC_TRUE_M_S / F_TRUE_HZ) <= result["pod_wavelength_uncertainty_m"]
+    assert result["profiles"]["u_mean_m_s"] == pytest.approx([15.0] * 5, abs=0.05)
+    written = sorted(p.name for p in plots.iterdir())
+    assert written == ["pod_modes.png", "profiles.png", "spectrum.png"]
+    for name in written:
+        assert (plots / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_table(probe_file, capsys):
+    assert main([str(probe_file)]) == 0
+    out = capsys.readouterr().out
+    keys = {line.split()[0] for line in out.splitlines()}
+    required = ("f_peak_hz", "f_resolution_hz", "phase_rad", "symmetry", "mode", "wave_speed_m_s", "wavelength_m")
+    assert set(required) | {"pod_f_hz"} <= keys
+    assert "sinusoidal" in out and "flapping" in out
+
+
+def test_cli_single_segment_gives_null_not_nan(probe_file, capsys):
+    assert main([str(probe_file), "--json", "--nperseg", str(N_SAMPLES)]) == 0
+    result = json.loads(capsys.readouterr().out)  # strict JSON: NaN would not be emitted
+    assert result["coherence"] is None and result["phase_uncertainty_rad"] is None
+    assert result["f_resolution_hz"] == pytest.approx(FS_HZ / N_SAMPLES)
+
+
+def _write_text(path):
+    path.write_text("not a netCDF file\n")
+    return path
+
+
+def _write_nan_file(path):
+    _nan_liquid(jet_dataset(n=1024)).to_netcdf(path)
+    return path
+
+
+def _write_short_file(path):
+    jet_dataset(n=1024).to_netcdf(path)  # 51 ms: shorter than one period of 5 Hz
+    return path
+
+
+@pytest.mark.parametrize(
+    ("make_file", "extra", "message"),
+    [
+        (lambda p: p / "absent.nc", [], "not found"),
+        (lambda p: _write_text(p / "text.nc"), [], "cannot read"),
+        (lambda p: _write_nan_file(p / "nan.nc"), [], "'liquid'"),
+        (lambda p: _write_nan_file(p / "nan.nc"), ["--nperseg", "many"], "invalid int"),
+        (lambda p: _write_short_file(p / "short.nc"), ["--fmin", "5"], "'time'"),
+    ],
+)
+def test_cli_bad_input_exits_2_with_a_message(tmp_path, capsys, make_file, extra, message):
+    path = make_file(tmp_path)
+    assert main([str(path), *extra]) == 2
+    captured = capsys.readouterr()
+    assert message in captured.err
+    assert "Traceback" not in captured.err and captured.out == ""
+    assert captured.err.startswith("usage: sphstudy analyze") or captured.err.startswith("sphstudy analyze: error:")

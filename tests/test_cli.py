@@ -1,0 +1,51 @@
+"""The `sphstudy` command as a user calls it."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from sphstudy.cli import main
+
+REQUIRED = {"name", "n", "particles", "steps", "wall_s", "metric", "error", "reference"}
+
+
+def test_validate_json(capsys):
+    assert main(["validate", "couette", "--n", "8", "--json", "--threads", "1"]) == 0
+    record = json.loads(capsys.readouterr().out)
+    assert REQUIRED <= record.keys()
+    assert record["name"] == "couette" and record["n"] == 8 and record["threads"] == 1
+    assert 0 <= record["error"] < 0.05
+
+
+def test_validate_taylor_green_reports_l1(capsys):
+    assert main(["validate", "taylor_green", "--n", "16", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)
+    assert "l1_velocity" in record and record["shifting"] > 0
+
+
+def test_bench_json(capsys):
+    assert main(["bench", "--n", "30", "--steps", "3", "--repeats", "1", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)
+    for key in ("particles", "steps", "wall_s", "particle_steps_per_s", "neighbours_mean", "threads",
+                "bytes_per_particle"):
+        assert key in record
+    assert record["particles"] == 900 and record["particle_steps_per_s"] > 0
+    assert record["bytes_per_particle"] < 400
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["validate", "nope"], "unknown case 'nope'"),
+    (["validate", "poiseuille", "--n", "-3"], "must be >= 1"),
+    (["validate", "poiseuille", "--n", "2"], "out of range"),
+    (["bench", "--n", "5"], "n = 5 is out of range"),
+])
+def test_bad_input_exits_2_with_a_message(capsys, argv, message):
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_console_script_is_installed():
+    out = subprocess.run([sys.executable, "-m", "sphstudy.cli", "--help"], capture_output=True, text=True)
+    assert out.returncode == 0 and "validate" in out.stdout and "analyze" in out.stdout
