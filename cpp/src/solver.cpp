@@ -120,14 +120,19 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   const Real eta = params_.eta_over_h * kernel.h;
   fp.eta2 = eta * eta;
   fp.g = params_.body_force;
-  if (params_.shifting > 0) {
-    grad_c_.resize(3 * ps_.pos.size());
-    pressure_viscous_forces<Kernel, Viscosity, true>(ps_, nl_, params_.domain, kernel, viscosity, phases_, fp,
-                                                     ghost_vel_, &grad_c_);
-  } else {
-    pressure_viscous_forces<Kernel, Viscosity, false>(ps_, nl_, params_.domain, kernel, viscosity, phases_, fp,
-                                                      ghost_vel_, nullptr);
-  }
+  const bool multiphase = phases_.size() > 1;
+  const Domain& dom = params_.domain;
+  if (params_.shifting > 0) grad_c_.resize(3 * ps_.pos.size());
+  std::vector<Real>* gc = params_.shifting > 0 ? &grad_c_ : nullptr;
+  // The four pre-built passes: {one phase, several phases} x {without, with shifting}.
+  if (!multiphase && !gc)
+    pressure_viscous_forces<Kernel, Viscosity, false, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+  else if (!multiphase)
+    pressure_viscous_forces<Kernel, Viscosity, false, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+  else if (!gc)
+    pressure_viscous_forces<Kernel, Viscosity, true, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+  else
+    pressure_viscous_forces<Kernel, Viscosity, true, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
 }
 
 void Solver::apply_shifting(Real dt) {

@@ -32,9 +32,8 @@ void density_and_pressure(Particles& ps, const NeighborList& nl, const Domain& d
       const Index b = nb[k];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       dom.wrap_displacement(dx, dy);
-      const Real r2 = dx * dx + dy * dy;
-      if (r2 >= kernel.support2) continue;  // in the list's skin only
-      s += kernel.W(std::sqrt(r2));
+      // Pairs in the list's skin (r >= support) add W = 0: no branch, so the loop vectorises.
+      s += kernel.W(std::sqrt(dx * dx + dy * dy));
     }
     ps.vol[a] = 1.0 / s;                  // Eq. 5
     if (!ps.is_fluid(a)) continue;
@@ -67,7 +66,9 @@ struct ForceParams {
 // grad C_a = sum_b V_b grad W_ab (zero on a uniform distribution) for particle shifting.
 
 // Fused pressure + viscous force (Eqs. 6-7) and body force: acc_a = (f_p + f_v) / rho_a + g.
-template <class Kernel, class Viscosity, bool Shift>
+// MultiPhase = false: every fluid particle has the same viscosity, so mu_bar = mu and the
+// density-weighted mean (a division per pair) is compiled out.
+template <class Kernel, class Viscosity, bool MultiPhase, bool Shift>
 void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                              const Viscosity& viscosity, const std::vector<Phase>& phases, const ForceParams& fp,
                              const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c) {
@@ -87,9 +88,9 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       const Index b = nb[k];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       dom.wrap_displacement(dx, dy);
-      const Real r2 = dx * dx + dy * dy;
-      if (r2 >= kernel.support2) continue;  // in the list's skin only
-      const Real dW_r = kernel.dW_over_r(std::sqrt(r2));
+      // Pairs in the list's skin have dW = 0 and add nothing; a branch on r here would be
+      // mispredicted once the particles are disordered, which costs more than the flops.
+      const Real dW_r = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy));
       const Real Vb = ps.vol[b];
       terms::pressure_gradient(Vb, pa, ps.p[b], dW_r, dx, dy, fx, fy);
       const std::int32_t kb = ps.kind[b];
@@ -107,7 +108,8 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
         gyy += (uby - uya) * wy;
       }
       if (kb == fluid) {
-        const Real mu_bar = terms::mean_viscosity(rhoa, ps.rho[b], mua, phases[ps.phase[b]].mu);
+        Real mu_bar = mua;
+        if constexpr (MultiPhase) mu_bar = terms::mean_viscosity(rhoa, ps.rho[b], mua, phases[ps.phase[b]].mu);
         viscosity(Vb, mu_bar, fp.eta2, dW_r, dx, dy, uxa - ps.vel[2 * b], uya - ps.vel[2 * b + 1], fx, fy);
       } else if (kb == wall) {
         // No-slip wall: the ghost velocity stands for the wall; the wall takes the fluid's mu.
