@@ -63,8 +63,8 @@ def _cmd_validate(args) -> int:
             numerics["shifting"] = SHIFTING
         options["numerics"] = Numerics(**numerics)
     if args.p_back is not None:
-        if args.name == "hydrostatic":
-            print("sphstudy validate: error: --p-back is fixed by the hydrostatic case (the lid pressure)",
+        if args.name in ("hydrostatic", "laplace"):
+            print(f"sphstudy validate: error: --p-back is fixed by the {args.name} case",
                   file=sys.stderr)
             return 2
         options["p_back"] = args.p_back
@@ -97,7 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     v = sub.add_parser("validate", help="run an analytic validation case and report its error")
-    v.add_argument("name", help="poiseuille, couette, taylor_green or hydrostatic")
+    v.add_argument("name", help="poiseuille, couette, taylor_green, hydrostatic or laplace")
     v.add_argument("--n", type=_positive_int, help="resolution: particles across the characteristic length")
     v.add_argument("--threads", type=_positive_int, help="OpenMP threads (default: all cores)")
     v.add_argument("--kernel", choices=KERNELS)

@@ -71,6 +71,7 @@ class Numerics:
     cfl_acoustic: float = 0.25  # dt <= C h_s / (c + |u|max)
     cfl_viscous: float = 0.125  # dt <= C h_s^2 / nu
     cfl_force: float = 0.25  # dt <= C sqrt(h_s / |a|max)
+    cfl_capillary: float = 0.25  # dt <= C sqrt(rho_mean h_s^3 / (2 pi sigma))
     # Particle shifting coefficient A (beyond the paper; 0 = off and compiled out):
     # dr = -A h_s |u|max dt sum_b V_b grad W_ab after each step.
     shifting: float = 0.0
@@ -86,7 +87,7 @@ class Numerics:
         _check_range("Numerics", "support_over_dx", self.support_over_dx, 1.5, 6.0)
         _check_range("Numerics", "eta_over_h", self.eta_over_h, 0.0, 1.0)
         _check_range("Numerics", "viscous_K", self.viscous_K, 0.0, None, lo_open=True)
-        for name in ("cfl_acoustic", "cfl_viscous", "cfl_force"):
+        for name in ("cfl_acoustic", "cfl_viscous", "cfl_force", "cfl_capillary"):
             _check_range("Numerics", name, getattr(self, name), 0.0, 1.0, lo_open=True)
         _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
         _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
@@ -142,6 +143,10 @@ class Scene:
             raise ValueError(f"{o}.lattice = {self.lattice!r} is unknown: allowed {', '.join(LATTICES)}")
         if not self.phases:
             raise ValueError(f"{o}.phases must name at least one phase")
+        with_sigma = [p.name for p in self.phases if p.sigma > 0]
+        if len(with_sigma) > 1:
+            raise ValueError(f"{o}.phases: surface tension is set on {', '.join(with_sigma)}; set sigma on the "
+                             "liquid only (sigma is that of its interface with the other phases)")
         n = len(self.positions)
         self._check_array("positions", self.positions, (n, 2))
         self._check_array("velocities", self.velocities, (n, 2))
@@ -187,3 +192,13 @@ class Scene:
     @property
     def n_particles(self) -> int:
         return len(self.positions)
+
+    @property
+    def surface_tension_phase(self) -> int:
+        """Index of the phase whose interface carries surface tension, or -1 for none."""
+        if len(self.phases) < 2:
+            return -1
+        for i, p in enumerate(self.phases):
+            if p.sigma > 0:
+                return i
+        return -1

@@ -26,6 +26,7 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.viscous_K = num.viscous_K
     f = _core.TimeStepFactors()
     f.acoustic, f.viscous, f.force = num.cfl_acoustic, num.cfl_viscous, num.cfl_force
+    f.capillary = num.cfl_capillary
     p.dt_factors = f
     p.reorder_interval = num.reorder_interval
     p.shifting = num.shifting
@@ -33,6 +34,7 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.max_speed = num.max_speed
     p.p_back = float(scene.p_back)
     p.body_force = tuple(map(float, scene.body_force))
+    p.surface_tension_phase = scene.surface_tension_phase
     return p
 
 
@@ -69,7 +71,7 @@ class Simulation:
                 raise ValueError(f"threads = {threads} must be >= 1")
             _core.set_num_threads(int(threads))
         self.scene = scene
-        phases = [_core.Phase(ph.rho0, ph.c, ph.gamma, ph.mu) for ph in scene.phases]
+        phases = [_core.Phase(ph.rho0, ph.c, ph.gamma, ph.mu, ph.sigma) for ph in scene.phases]
         self._solver = _core.Solver(_solver_params(scene), phases)
         n = scene.n_particles
         kind = scene.kind.astype(np.int32)
@@ -198,6 +200,16 @@ class Simulation:
     @property
     def bytes_per_particle(self) -> int:
         return self._solver.bytes_per_particle
+
+    @property
+    def interface_particles(self) -> np.ndarray:
+        """Indices of fluid particles within one support of another phase (a copy)."""
+        return np.asarray(self._solver.interface_particles)
+
+    @property
+    def interface_normals(self) -> np.ndarray:
+        """(n, 3): unit normal into the liquid and delta = |grad C| [1/m]; zero off the interface."""
+        return np.asarray(self._solver.interface_normals)
 
     def timers(self) -> dict:
         """Wall-clock seconds spent per phase of the step since :meth:`reset_timers`."""

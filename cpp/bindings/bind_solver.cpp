@@ -25,6 +25,16 @@ py::array_t<T> view(std::vector<T>& v, Index n, int width, py::handle owner) {
 using DArr = py::array_t<double, py::array::c_style>;
 using IArr = py::array_t<std::int32_t, py::array::c_style>;
 
+// A read-only property returning a zero-copy view of one particle field, owned by the solver.
+template <class T>
+void bind_field_view(py::class_<Solver>& cls, const char* name, std::vector<T> Particles::*field, int width,
+                     const char* doc) {
+  cls.def_property_readonly(name, [field, width](py::object self) {
+    auto& ps = self.cast<Solver&>().particles();
+    return view(ps.*field, ps.size(), width, self);
+  }, doc);
+}
+
 void require_shape(const py::array& a, py::ssize_t n, py::ssize_t width, const char* name) {
   const bool ok = width == 1 ? (a.ndim() == 1 && a.shape(0) == n)
                              : (a.ndim() == 2 && a.shape(0) == n && a.shape(1) == width);
@@ -38,8 +48,11 @@ void bind_solver(py::module_& m) {
   py::register_exception<BlowUp>(m, "NumericalBlowUp", PyExc_RuntimeError);
 
   py::class_<Phase>(m, "Phase")
-      .def(py::init([](double rho0, double c, double gamma, double mu) { return Phase{rho0, c, gamma, mu}; }),
-           py::arg("rho0"), py::arg("c"), py::arg("gamma"), py::arg("mu"))
+      .def(py::init([](double rho0, double c, double gamma, double mu, double sigma) {
+             return Phase{rho0, c, gamma, mu, sigma};
+           }),
+           py::arg("rho0"), py::arg("c"), py::arg("gamma"), py::arg("mu"), py::arg("sigma") = 0.0)
+      .def_readwrite("sigma", &Phase::sigma)
       .def_readwrite("rho0", &Phase::rho0)
       .def_readwrite("c", &Phase::c)
       .def_readwrite("gamma", &Phase::gamma)
@@ -54,6 +67,7 @@ void bind_solver(py::module_& m) {
       .def_readwrite("acoustic", &TimeStepFactors::acoustic)
       .def_readwrite("viscous", &TimeStepFactors::viscous)
       .def_readwrite("force", &TimeStepFactors::force)
+      .def_readwrite("capillary", &TimeStepFactors::capillary)
       .def_readwrite("dt_max", &TimeStepFactors::dt_max);
 
   py::class_<SolverParams>(m, "SolverParams")
@@ -77,9 +91,12 @@ void bind_solver(py::module_& m) {
       .def_readwrite("shifting", &SolverParams::shifting)
       .def_readwrite("reorder_interval", &SolverParams::reorder_interval)
       .def_readwrite("neighbor_skin", &SolverParams::neighbor_skin)
-      .def_readwrite("max_speed", &SolverParams::max_speed);
+      .def_readwrite("max_speed", &SolverParams::max_speed)
+      .def_readwrite("surface_tension_phase", &SolverParams::surface_tension_phase)
+      .def_readwrite("weighted_interface_pressure", &SolverParams::weighted_interface_pressure);
 
-  py::class_<Solver>(m, "Solver")
+  py::class_<Solver> solver(m, "Solver");
+  solver
       .def(py::init<SolverParams, std::vector<Phase>>(), py::arg("params"), py::arg("phases"))
       .def("add_particles",
            [](Solver& s, DArr pos, DArr vel, DArr mass, DArr vol, IArr phase, IArr kind, DArr wall_vel) {
@@ -134,10 +151,19 @@ void bind_solver(py::module_& m) {
         d["acoustic"] = L.acoustic;
         d["viscous"] = L.viscous;
         d["force"] = L.force;
+        d["capillary"] = L.capillary;
         d["binding"] = std::string(L.binding());
         return d;
       })
       .def("neighbors_of", &Solver::neighbors_of, py::arg("i"))
+      .def_property_readonly("interface_particles", [](const Solver& s) {
+        const auto& v = s.interface_particles();
+        return py::array_t<Index>(static_cast<py::ssize_t>(v.size()), v.data());
+      }, "Fluid particles within one support of another phase (a copy).")
+      .def_property_readonly("interface_normals", [](const Solver& s) {
+        const auto& v = s.interface_normals();
+        return py::array_t<Real>({static_cast<py::ssize_t>(v.size() / 3), py::ssize_t{3}}, v.data());
+      }, "(n, 3) interface normal (nx, ny) and delta = |grad C| [1/m] per particle (a copy).")
       .def("timers", [](const Solver& s) {
         const auto& t = s.timers();
         py::dict d;
@@ -152,27 +178,18 @@ void bind_solver(py::module_& m) {
       .def("kinetic_energy", &Solver::kinetic_energy)
       .def("max_fluid_speed", &Solver::max_fluid_speed)
       .def("total_fluid_mass", &Solver::total_fluid_mass)
-      .def_property_readonly("size", [](const Solver& s) { return s.particles().size(); })
-      .def_property_readonly("pos", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().pos, s.particles().size(), 2, self); })
-      .def_property_readonly("vel", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().vel, s.particles().size(), 2, self); })
-      .def_property_readonly("acc", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().acc, s.particles().size(), 2, self); })
-      .def_property_readonly("wall_vel", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().wall_vel, s.particles().size(), 2, self); })
-      .def_property_readonly("rho", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().rho, s.particles().size(), 1, self); })
-      .def_property_readonly("p", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().p, s.particles().size(), 1, self); })
-      .def_property_readonly("mass", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().mass, s.particles().size(), 1, self); })
-      .def_property_readonly("vol", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().vol, s.particles().size(), 1, self); })
-      .def_property_readonly("phase", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().phase, s.particles().size(), 1, self); })
-      .def_property_readonly("kind", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().kind, s.particles().size(), 1, self); })
-      .def_property_readonly("id", [](py::object self) {
-        auto& s = self.cast<Solver&>(); return view(s.particles().id, s.particles().size(), 1, self); });
+      .def_property_readonly("size", [](const Solver& s) { return s.particles().size(); });
+
+  bind_field_view(solver, "pos", &Particles::pos, 2, "(n, 2) positions [m]");
+  bind_field_view(solver, "vel", &Particles::vel, 2, "(n, 2) velocities [m/s]");
+  bind_field_view(solver, "acc", &Particles::acc, 2, "(n, 2) accelerations [m/s^2]");
+  bind_field_view(solver, "wall_vel", &Particles::wall_vel, 2, "(n, 2) prescribed wall velocities [m/s]");
+  bind_field_view(solver, "rho", &Particles::rho, 1, "(n,) density [kg/m^3]");
+  bind_field_view(solver, "p", &Particles::p, 1, "(n,) pressure [Pa]");
+  bind_field_view(solver, "mass", &Particles::mass, 1, "(n,) mass per unit depth [kg/m]");
+  bind_field_view(solver, "vol", &Particles::vol, 1, "(n,) volume per unit depth [m^2]");
+  bind_field_view(solver, "phase", &Particles::phase, 1, "(n,) phase index");
+  bind_field_view(solver, "kind", &Particles::kind, 1, "(n,) particle kind");
+  bind_field_view(solver, "id", &Particles::id, 1, "(n,) particle id");
+
 }

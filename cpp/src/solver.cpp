@@ -44,6 +44,17 @@ Solver::Solver(SolverParams params, std::vector<Phase> phases) : params_(params)
     nu_max_ = std::max(nu_max_, ph.mu / ph.rho0);
   }
   max_speed_ = params_.max_speed > 0 ? params_.max_speed : 10.0 * c_max_;
+  const int st = params_.surface_tension_phase;
+  if (st >= 0) {
+    if (st >= static_cast<int>(phases_.size()) || phases_.size() < 2)
+      throw std::invalid_argument("surface_tension_phase must name one of at least two phases");
+    if (!(phases_[st].sigma > 0)) throw std::invalid_argument("the surface-tension phase needs sigma > 0");
+    surface_tension_ = true;
+    sigma_ = phases_[st].sigma;
+    // Capillary limit with the mean density of the phases (Brackbill et al. 1992).
+    for (const auto& ph : phases_) rho_sigma_ += ph.rho0;
+    rho_sigma_ /= phases_.size();
+  }
   // Start the list stride at 1.4x the lattice neighbour count pi (R/dx)^2.
   const Real r_list = params_.support_over_dx + params_.neighbor_skin;
   nl_.set_initial_stride(static_cast<int>(1.25 * M_PI * r_list * r_list) + 8);
@@ -100,7 +111,16 @@ std::vector<Index> Solver::neighbors_of(Index i) const {
 template <class Kernel>
 void Solver::compute_state(const Kernel& kernel) {
   double t0 = omp_get_wtime();
-  density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back);
+  if (surface_tension_) {
+    near_interface_.assign(ps_.size(), 0);
+    density_and_pressure<Kernel, true>(ps_, nl_, params_.domain, kernel, phases_, params_.p_back, false,
+                                       &near_interface_);
+    interface_.particles.clear();
+    for (Index i = 0; i < ps_.size(); ++i)
+      if (near_interface_[i]) interface_.particles.push_back(i);
+  } else {
+    density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back);
+  }
   double t1 = omp_get_wtime();
   timers_.density += t1 - t0;
   boundary::update_walls_adami2012(ps_, nl_, params_.domain, kernel, params_.body_force, params_.p_back,
@@ -111,12 +131,17 @@ void Solver::compute_state(const Kernel& kernel) {
     compute_forces(kernel, MaciaViscosity{params_.viscous_K});
   else
     compute_forces(kernel, MorrisViscosity{});
+  if (surface_tension_) {
+    terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_);
+    terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_);
+  }
   timers_.forces += omp_get_wtime() - t0;
 }
 
 template <class Kernel, class Viscosity>
 void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   ForceParams fp;
+  fp.weighted_interface_pressure = params_.weighted_interface_pressure;
   const Real eta = params_.eta_over_h * kernel.h;
   fp.eta2 = eta * eta;
   fp.g = params_.body_force;
@@ -193,7 +218,7 @@ void Solver::update_time_step() {
     amax2 = std::max(amax2, ps_.acc[2 * i] * ps_.acc[2 * i] + ps_.acc[2 * i + 1] * ps_.acc[2 * i + 1]);
   }
   limits_ = time_step_limits(params_.dt_factors, smoothing_length(), c_max_, std::sqrt(umax2), nu_max_,
-                             std::sqrt(amax2));
+                             std::sqrt(amax2), sigma_, rho_sigma_);
   dt_ = limits_.dt();
 }
 

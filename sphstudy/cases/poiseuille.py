@@ -32,18 +32,23 @@ def profile_errors(sim: Simulation, exact, times, u_scale: float) -> dict:
     return errors
 
 
-def run(n: int = 20, threads: int | None = None, numerics=None, p_back: float = 0.0) -> ValidationResult:
-    scene = build_scene(n, numerics, p_back)
+def run_channel(scene, n: int, exact, u_scale: float, scale_name: str, reference: str,
+                threads=None) -> ValidationResult:
+    """Runs a channel scene through TIMES and compares its profile with `exact`."""
     t0 = time.perf_counter()
     sim = Simulation(scene, threads=threads)
-    u_max = channel.F_BODY * channel.L**2 / (8 * channel.NU)
-    errors = profile_errors(sim, channel.poiseuille_exact, TIMES, u_max)
+    errors = profile_errors(sim, exact, TIMES, u_scale)
     wall = time.perf_counter() - t0
     return ValidationResult(
-        name="poiseuille", n=n, particles=sim.n_particles, steps=sim.steps, wall_s=wall,
-        metric="max |u - u_exact| / u_max over fluid particles at steady state (t = 2 s = 2 L^2/nu)",
-        error=errors[TIMES[-1]], reference=REFERENCE,
-        threads=sim.threads,
-        extra={"viscosity": scene.numerics.viscosity, "kernel": scene.numerics.kernel, "p_back_pa": p_back,
-               "transient_errors": {f"{t:g}": e for t, e in errors.items()}, "u_max_m_s": u_max,
+        name=scene.name, n=n, particles=sim.n_particles, steps=sim.steps, wall_s=wall,
+        metric=f"max |u - u_exact| / {scale_name} over fluid particles at steady state (t = 2 s = 2 L^2/nu)",
+        error=errors[TIMES[-1]], reference=reference, threads=sim.threads,
+        extra={"viscosity": scene.numerics.viscosity, "kernel": scene.numerics.kernel, "p_back_pa": scene.p_back,
+               "transient_errors": {f"{t:g}": e for t, e in errors.items()}, f"{scale_name}_m_s": u_scale,
                "max_transient_error": max(errors.values())})
+
+
+def run(n: int = 20, threads: int | None = None, numerics=None, p_back: float = 0.0) -> ValidationResult:
+    u_max = channel.F_BODY * channel.L**2 / (8 * channel.NU)
+    return run_channel(build_scene(n, numerics, p_back), n, channel.poiseuille_exact, u_max, "u_max", REFERENCE,
+                       threads)

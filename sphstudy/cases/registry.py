@@ -12,6 +12,7 @@ VALIDATION_CASES = {
     "couette": ("couette", 20, "particles across the channel width"),
     "taylor_green": ("taylor_green", 50, "particles along the periodic box side"),
     "hydrostatic": ("hydrostatic", 20, "particles over the column height"),
+    "laplace": ("laplace", 10, "particles across the droplet radius"),
 }
 
 

@@ -12,6 +12,7 @@ struct Phase {
   Real c = 10.0;       // (artificial) speed of sound [m/s]
   Real gamma = 7.0;    // polytropic exponent [-]
   Real mu = 1e-3;      // dynamic viscosity [Pa s]
+  Real sigma = 0.0;    // surface tension against the other phases [N/m]
 };
 
 inline Real power_of(Real x, Real gamma) {

@@ -17,9 +17,12 @@ namespace sphcore {
 // Volume by summation, V_a = 1 / sum_b W_ab over every neighbour (walls included, which is
 // what completes the kernel support at a wall), rho_a = m_a / V_a (Eq. 5), then p_a (Eq. 8).
 // With `all_kinds` the volumes of wall particles are summed too (used to set initial masses).
-template <class Kernel>
+// With `near_interface`, also flags each fluid particle that has a fluid neighbour of another
+// phase within the support (the particles surface tension visits).
+template <class Kernel, bool DetectInterface = false>
 void density_and_pressure(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
-                          const std::vector<Phase>& phases, Real p_back, bool all_kinds = false) {
+                          const std::vector<Phase>& phases, Real p_back, bool all_kinds = false,
+                          std::vector<std::uint8_t>* near_interface = nullptr) {
   const Index n = ps.size();
   const Real W0 = kernel.W(0.0);
 #pragma omp parallel for schedule(static)
@@ -27,14 +30,20 @@ void density_and_pressure(Particles& ps, const NeighborList& nl, const Domain& d
     if (!all_kinds && !ps.is_fluid(a)) continue;
     const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
     Real s = W0;
+    [[maybe_unused]] bool other = false;
+    [[maybe_unused]] const std::int32_t pha = ps.phase[a];
     const Index* nb = nl.begin(a);
     for (Index k = 0, c = nl.count(a); k < c; ++k) {
       const Index b = nb[k];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       dom.wrap_displacement(dx, dy);
+      const Real r2 = dx * dx + dy * dy;
       // Pairs in the list's skin (r >= support) add W = 0: no branch, so the loop vectorises.
-      s += kernel.W(std::sqrt(dx * dx + dy * dy));
+      s += kernel.W(std::sqrt(r2));
+      if constexpr (DetectInterface)
+        other |= (ps.phase[b] != pha) & ps.is_fluid(b) & (r2 < kernel.support2);
     }
+    if constexpr (DetectInterface) (*near_interface)[a] = other && ps.is_fluid(a);
     ps.vol[a] = 1.0 / s;                  // Eq. 5
     if (!ps.is_fluid(a)) continue;
     ps.rho[a] = ps.mass[a] * s;           // Eq. 5
@@ -58,6 +67,7 @@ struct MorrisViscosity {  // Morris et al. 1997
 };
 
 struct ForceParams {
+  bool weighted_interface_pressure = true;  // Hu & Adams 2006 pressure across interfaces
   Real eta2 = 0.0;   // eta^2 of the viscous term
   Vec2 g{0.0, 0.0};  // body force per unit mass
 };
@@ -92,7 +102,19 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       // mispredicted once the particles are disordered, which costs more than the flops.
       const Real dW_r = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy));
       const Real Vb = ps.vol[b];
-      terms::pressure_gradient(Vb, pa, ps.p[b], dW_r, dx, dy, fx, fy);
+      Real pb = ps.p[b];
+      if constexpr (MultiPhase) {
+        // Across an interface, the pair sees the density-weighted pressure of Hu & Adams 2006
+        // (J. Comput. Phys. 213:844), 2 (rho_b p_a + rho_a p_b) / (rho_a + rho_b), written as an
+        // effective p_b so that the pair force stays antisymmetric. With the plain sum of
+        // Eq. 7 a gas particle beside the liquid feels the liquid's pressure through 1 / rho_gas
+        // and is flung off the interface (measured: 1000x larger spurious currents).
+        if (fp.weighted_interface_pressure && ps.phase[b] != ps.phase[a] && ps.is_fluid(b)) {
+          const Real rhob = ps.rho[b];
+          pb = 2.0 * (rhob * pa + rhoa * pb) / (rhoa + rhob) - pa;
+        }
+      }
+      terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
       const std::int32_t kb = ps.kind[b];
       if constexpr (Shift) {
         const Real wx = Vb * dW_r * dx, wy = Vb * dW_r * dy;  // V_b grad_a W_ab

@@ -12,6 +12,7 @@
 #include "kernels.hpp"
 #include "neighbor_search.hpp"
 #include "particles.hpp"
+#include "terms/surface_tension_adami2010.hpp"
 
 namespace sphcore {
 
@@ -38,6 +39,12 @@ struct SolverParams {
   // particles may have travelled skin / 2, so most steps skip the neighbour search.
   Real neighbor_skin = 0.3;
   Real max_speed = 0.0;           // blow-up threshold [m/s]; 0 means 10 x the largest c
+  // Surface tension (Adami 2010) between this phase (colour 1, sigma of its Phase) and the
+  // others; -1 switches it off, and then it allocates nothing and costs nothing.
+  int surface_tension_phase = -1;
+  // Pressure of a pair of particles of different phases: the density-weighted mean of Hu &
+  // Adams 2006 (true) or the plain sum of the paper's Eq. 7 (false).
+  bool weighted_interface_pressure = true;
 };
 
 // Thrown when a value turns non-finite or explodes; names the step, the particle and the field.
@@ -80,6 +87,9 @@ class Solver {
   Real support() const { return params_.support_over_dx * params_.dx; }
   Real list_radius() const { return support() + params_.neighbor_skin * params_.dx; }
   long list_builds() const { return list_builds_; }
+  // Fluid particles within one support of another phase (empty without surface tension).
+  const std::vector<Index>& interface_particles() const { return interface_.particles; }
+  const std::vector<Real>& interface_normals() const { return interface_.normal; }
   double mean_neighbors() const { return nl_.mean_count(); }
   std::size_t bytes_per_particle() const;
   std::vector<Index> neighbors_of(Index i) const;
@@ -110,6 +120,10 @@ class Solver {
   CellGrid grid_;
   NeighborList nl_;
   std::vector<Real> ghost_vel_, grad_c_;
+  bool surface_tension_ = false;
+  Real sigma_ = 0.0, rho_sigma_ = 0.0;
+  std::vector<std::uint8_t> near_interface_;
+  terms::InterfaceField interface_;
   Real time_ = 0.0, dt_ = 0.0, c_max_ = 0.0, nu_max_ = 0.0, max_speed_ = 0.0;
   long steps_ = 0;
   long list_builds_ = 0, last_reorder_step_ = -1;

@@ -1,0 +1,121 @@
+// Surface tension as a continuum surface force, after Adami, Hu & Adams 2010 (J. Comput.
+// Phys. 229:5011); paper Eq. 7, f_a,st = -sigma kappa delta n.
+//
+// The colour C is 1 in the surface-tension phase (the liquid) and 0 elsewhere. Its gradient
+// uses the density-weighted inter-particle colour of Adami 2010 (their Eq. 24-25):
+//   grad C_a = (1 / V_a) sum_b (V_a^2 + V_b^2) c~_ab grad W_ab,
+//   c~_ab = (rho_b c_a + rho_a c_b) / (rho_a + rho_b),
+// which at a density ratio of 1000 puts the interface (and so the force) on the liquid side:
+// delta = |grad C|. The normal n comes from the same sum with the plain mean colour
+// (c_a + c_b) / 2: that one-sided, density-weighted gradient is noisy in direction (9 degrees on
+// average on a lattice droplet at R = 10 dx, enough to bias the curvature by 50 %), while the
+// plain one is smooth and defined on both sides, so its band of normals is centred on the
+// interface. n points into the liquid on both sides,
+// and the curvature is the divergence of n over the neighbours that have a normal (Adami's
+// phi_ab). Their reproducing divergence (Eq. 29),
+//   div n_a = d sum_b (n_b - n_a) . grad W_ab V_b / sum_b r_ab |grad W_ab| V_b,
+// assumes those neighbours are spread isotropically; at a density ratio of 1000 only the thin
+// liquid-side band has normals, and that formula then returns 1.85 / R on a droplet (measured).
+// We use its tensor form, exact for a linear field on any non-degenerate neighbour set:
+//   grad n = G A^-1,  G = sum_b V_b (n_b - n_a) (x) grad W_ab,  A = sum_b V_b (r_b - r_a) (x) grad W_ab,
+// which reduces to Eq. 29 when A is isotropic. For a droplet n = -r^, div n = -1/R and the
+// force -sigma (div n) delta n points into the droplet, as it must.
+//
+// Only particles within one support of another phase are visited; walls count as the
+// colour of the particle looking at them (no wetting model).
+#pragma once
+#include <cmath>
+#include <vector>
+#include "../domain.hpp"
+#include "../neighbor_search.hpp"
+#include "../particles.hpp"
+
+namespace sphcore::terms {
+
+struct InterfaceField {
+  std::vector<Index> particles;  // fluid particles within one support of another phase
+  std::vector<Real> normal;      // (nx, ny, delta) per particle; n = 0: no valid normal
+};
+
+inline Real colour(const Particles& ps, Index i, std::int32_t phase) { return ps.phase[i] == phase ? 1.0 : 0.0; }
+
+template <class Kernel>
+void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, const Domain& dom,
+                                 const Kernel& kernel, std::int32_t phase, InterfaceField& itf) {
+  const Index n = ps.size();
+  itf.normal.assign(3 * static_cast<std::size_t>(n), 0.0);
+  // |grad C| below this is noise from an incomplete support, not an interface.
+  const Real threshold = 0.05 / kernel.h;
+  const Index m = static_cast<Index>(itf.particles.size());
+#pragma omp parallel for schedule(static)
+  for (Index k = 0; k < m; ++k) {
+    const Index a = itf.particles[k];
+    const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    const Real Va = ps.vol[a], rhoa = ps.rho[a], ca = colour(ps, a, phase);
+    Real gx = 0, gy = 0, ux = 0, uy = 0;
+    const Index* nb = nl.begin(a);
+    for (Index j = 0, c = nl.count(a); j < c; ++j) {
+      const Index b = nb[j];
+      Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
+      dom.wrap_displacement(dx, dy);
+      const Real dW_r = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy));
+      const bool fluid_b = ps.is_fluid(b);
+      const Real rhob = fluid_b ? ps.rho[b] : rhoa;
+      const Real cb = fluid_b ? colour(ps, b, phase) : ca;
+      const Real ct = (rhob * ca + rhoa * cb) / (rhoa + rhob);
+      const Real vv = (Va * Va + ps.vol[b] * ps.vol[b]) * dW_r;
+      gx += vv * ct * dx;
+      gy += vv * ct * dy;
+      const Real cm = 0.5 * (ca + cb);
+      ux += vv * cm * dx;
+      uy += vv * cm * dy;
+    }
+    const Real plain = std::hypot(ux, uy) / Va;
+    if (plain > threshold) {
+      Real* out = &itf.normal[3 * static_cast<std::size_t>(a)];
+      out[0] = ux / (plain * Va);
+      out[1] = uy / (plain * Va);
+      out[2] = std::hypot(gx, gy) / Va;
+    }
+  }
+}
+
+// Adds -sigma kappa delta n / rho_a to the acceleration of every interface particle.
+template <class Kernel>
+void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
+                               Real sigma, const InterfaceField& itf) {
+  const Index m = static_cast<Index>(itf.particles.size());
+  const Real* nrm = itf.normal.data();
+#pragma omp parallel for schedule(static)
+  for (Index k = 0; k < m; ++k) {
+    const Index a = itf.particles[k];
+    const Real* na = &nrm[3 * static_cast<std::size_t>(a)];
+    if (na[0] == 0.0 && na[1] == 0.0) continue;
+    const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    Real g00 = 0, g01 = 0, g10 = 0, g11 = 0;  // G
+    Real a00 = 0, a01 = 0, a11 = 0;          // A (symmetric)
+    const Index* nb = nl.begin(a);
+    for (Index j = 0, c = nl.count(a); j < c; ++j) {
+      const Index b = nb[j];
+      const Real* nbv = &nrm[3 * static_cast<std::size_t>(b)];
+      if (nbv[0] == 0.0 && nbv[1] == 0.0) continue;  // only neighbours with a normal (phi_ab)
+      Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
+      dom.wrap_displacement(dx, dy);
+      const Real w = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy)) * ps.vol[b];
+      const Real gx = w * dx, gy = w * dy;  // V_b grad_a W_ab
+      const Real dnx = nbv[0] - na[0], dny = nbv[1] - na[1];
+      g00 += dnx * gx; g01 += dnx * gy;
+      g10 += dny * gx; g11 += dny * gy;
+      a00 -= dx * gx; a01 -= dx * gy; a11 -= dy * gy;  // (r_b - r_a) = -(dx, dy)
+    }
+    const Real det = a00 * a11 - a01 * a01;
+    if (!(det > 1e-12 * (a00 * a00 + a11 * a11))) continue;  // degenerate neighbour set
+    // trace(G A^-1) with A^-1 = [a11 -a01; -a01 a00] / det.
+    const Real kappa = (g00 * a11 - g01 * a01 - g10 * a01 + g11 * a00) / det;  // div n
+    const Real s = -sigma * kappa * na[2] / ps.rho[a];  // Eq. 7 per unit mass
+    ps.acc[2 * a] += s * na[0];
+    ps.acc[2 * a + 1] += s * na[1];
+  }
+}
+
+}  // namespace sphcore::terms

@@ -1,0 +1,42 @@
+"""Two-phase flow with surface tension (groundwork of the two-phase issue)."""
+
+import numpy as np
+import pytest
+
+from sphstudy.cases import droplet, laplace, taylor_green
+from sphstudy.simulation import Simulation
+
+
+def test_single_phase_scene_builds_no_interface():
+    sim = Simulation(taylor_green.build_scene(12))
+    sim.step(2)
+    assert sim.interface_particles.size == 0
+    assert sim.interface_normals.size == 0  # nothing allocated when surface tension is off
+
+
+def test_interface_is_found_and_normals_point_into_the_liquid():
+    sim = Simulation(droplet.droplet_scene("laplace", 10))
+    idx = sim.interface_particles
+    centre = droplet.centre_of(sim)
+    rel = sim.positions[idx] - centre
+    r = np.hypot(rel[:, 0], rel[:, 1]) / droplet.RADIUS
+    support = sim._solver.support / droplet.RADIUS
+    # Every flagged particle lies within one support of the interface, and every particle
+    # that close to it (away from lattice corners) is flagged.
+    assert np.all(np.abs(r - 1) < support + 0.05)
+    n = sim.interface_normals[idx]
+    has = np.hypot(n[:, 0], n[:, 1]) > 0
+    cosine = -(n[has, 0] * rel[has, 0] + n[has, 1] * rel[has, 1]) / np.hypot(rel[has, 0], rel[has, 1])
+    assert np.mean(cosine) > 0.98  # n = -r^: mean angle error under 11 degrees on a lattice circle
+    # The surface delta integrates to one across the interface: sum V delta = perimeter.
+    perimeter = 2 * np.pi * droplet.RADIUS
+    assert np.sum(sim.volume[idx] * n[:, 2]) / perimeter == pytest.approx(1.0, abs=0.08)
+
+
+def test_laplace_pressure_jump():
+    r = laplace.run(10)
+    # Measured 6.8 % at R = 10 dx (9.6 % at 20 dx; the issue's target, 3 %, is not met yet).
+    # Without surface tension dp would be 0 (error 100 %); with the paper's plain pressure sum
+    # across the interface the spurious currents are 10x larger.
+    assert r.error < 0.12
+    assert r.extra["spurious_velocity_over_sigma_mu"] < 0.2
