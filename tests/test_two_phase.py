@@ -33,10 +33,11 @@ def test_interface_is_found_and_normals_point_into_the_liquid():
     assert np.sum(sim.volume[idx] * n[:, 2]) / perimeter == pytest.approx(1.0, abs=0.08)
 
 
-def test_laplace_pressure_jump():
+def test_laplace_pressure_jump_two_radii():
     r = laplace.run(10)
-    # Measured 6.8 % at R = 10 dx (9.6 % at 20 dx; the target, 3 %, is not met yet).
-    # Without surface tension dp would be 0 (error 100 %); with the paper's plain pressure sum
-    # across the interface the spurious currents are 10x larger.
-    assert r.error < 0.12
+    # Measured 0.95 % (R = 10 dx) and 1.5 % (R = 20 dx); the target is 3 % at 20 dx.
+    # Without the normal smoothing the error is 7-10 %, without the tensor divergence 70 %,
+    # without surface tension 100 %.
+    assert r.extra["error_R"] < 0.03
+    assert r.extra["error_R_half"] < 0.06  # 5 particles across: a coarse check of the 1/R law
     assert r.extra["spurious_velocity_over_sigma_mu"] < 0.2

@@ -133,6 +133,7 @@ void Solver::compute_state(const Kernel& kernel) {
     compute_forces(kernel, MorrisViscosity{});
   if (surface_tension_) {
     terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_);
+    terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_);
     terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_);
   }
   timers_.forces += omp_get_wtime() - t0;

@@ -124,6 +124,7 @@ class Solver {
   Real sigma_ = 0.0, rho_sigma_ = 0.0;
   std::vector<std::uint8_t> near_interface_;
   terms::InterfaceField interface_;
+  std::vector<Real> normal_scratch_;
   Real time_ = 0.0, dt_ = 0.0, c_max_ = 0.0, nu_max_ = 0.0, max_speed_ = 0.0;
   long steps_ = 0;
   long list_builds_ = 0, last_reorder_step_ = -1;

@@ -80,6 +80,43 @@ void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, co
   }
 }
 
+// One kernel-weighted average of the normals over neighbours that have one, renormalised.
+// The colour gradient of particles on a lattice has a direction noise of about 8 degrees
+// whatever the resolution, and the divergence of that noise grows as 1 / dx: smoothing once
+// over the support removes most of it at no cost away from the interface.
+template <class Kernel>
+void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
+                    InterfaceField& itf, std::vector<Real>& scratch) {
+  const Index m = static_cast<Index>(itf.particles.size());
+  scratch = itf.normal;
+  const Real* src = scratch.data();
+  const Real W0 = kernel.W(0.0);
+#pragma omp parallel for schedule(static)
+  for (Index k = 0; k < m; ++k) {
+    const Index a = itf.particles[k];
+    const Real* na = &src[3 * static_cast<std::size_t>(a)];
+    if (na[0] == 0.0 && na[1] == 0.0) continue;
+    const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    Real sx = ps.vol[a] * W0 * na[0], sy = ps.vol[a] * W0 * na[1];
+    const Index* nb = nl.begin(a);
+    for (Index j = 0, c = nl.count(a); j < c; ++j) {
+      const Index b = nb[j];
+      const Real* nbv = &src[3 * static_cast<std::size_t>(b)];
+      Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
+      dom.wrap_displacement(dx, dy);
+      const Real w = ps.vol[b] * kernel.W(std::sqrt(dx * dx + dy * dy));
+      sx += w * nbv[0];  // zero for neighbours without a normal
+      sy += w * nbv[1];
+    }
+    const Real len = std::hypot(sx, sy);
+    if (len > 0) {
+      Real* out = &itf.normal[3 * static_cast<std::size_t>(a)];
+      out[0] = sx / len;
+      out[1] = sy / len;
+    }
+  }
+}
+
 // Adds -sigma kappa delta n / rho_a to the acceleration of every interface particle.
 template <class Kernel>
 void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
