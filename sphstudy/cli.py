@@ -41,31 +41,23 @@ def _print_record(record: dict, as_json: bool) -> None:
 
 
 def _cmd_validate(args) -> int:
+    import dataclasses
+
     from .cases import VALIDATION_CASES, run_validation
-    from .config import Numerics
+    from .cases.registry import default_numerics
 
     if args.name not in VALIDATION_CASES:
         print(f"sphstudy validate: error: unknown case {args.name!r}; allowed: {', '.join(VALIDATION_CASES)}",
               file=sys.stderr)
         return 2
+    overrides = {k: getattr(args, k) for k in ("kernel", "viscosity", "shifting", "viscosity_mean")
+                 if getattr(args, k) is not None}
     options = {}
-    numerics = {}
-    if args.kernel:
-        numerics["kernel"] = args.kernel
-    if args.viscosity:
-        numerics["viscosity"] = args.viscosity
-    if args.shifting is not None:
-        numerics["shifting"] = args.shifting
-    if numerics:
-        if args.name == "taylor_green" and "shifting" not in numerics:
-            from .cases.taylor_green import SHIFTING
-
-            numerics["shifting"] = SHIFTING
-        options["numerics"] = Numerics(**numerics)
+    if overrides:
+        options["numerics"] = dataclasses.replace(default_numerics(args.name), **overrides)
     if args.p_back is not None:
-        if args.name in ("hydrostatic", "laplace"):
-            print(f"sphstudy validate: error: --p-back is fixed by the {args.name} case",
-                  file=sys.stderr)
+        if args.name not in ("poiseuille", "couette", "taylor_green"):
+            print(f"sphstudy validate: error: --p-back is fixed by the {args.name} case", file=sys.stderr)
             return 2
         options["p_back"] = args.p_back
     result = run_validation(args.name, n=args.n, threads=args.threads, **options)
@@ -83,6 +75,48 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+def _float_list(text: str) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be comma-separated numbers, got {text!r}") from None
+    if not values or any(v <= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"must be positive numbers, got {text!r}")
+    return values
+
+
+def _cmd_stress(args) -> int:
+    from .cases.shear_layer_stress import stability_map
+
+    if any(m * 0.25 > 2.0 for m in args.multipliers):
+        print("sphstudy stress: error: --multipliers: the acoustic factor 0.25 x multiplier must be <= 2 "
+              "(allowed multipliers (0, 8])", file=sys.stderr)
+        return 2
+
+    def show(r):
+        if not args.json:
+            verdict = "stable" if r["stable"] else "UNSTABLE: " + r["reason"]
+            print(f"x{r['multiplier']:<5g} rho_l/rho_g = {r['density_ratio']:<7g} {r['steps']:>6d} steps  {verdict}",
+                  file=sys.stderr, flush=True)
+
+    rows = stability_map(args.multipliers, args.ratios, n=args.n, steps=args.steps, threads=args.threads,
+                         progress=show)
+    if args.json:
+        print(json.dumps(rows, default=_json_default))
+        return 0
+    ratios = sorted({r["density_ratio"] for r in rows})
+    print("| dt safety x default | " + " | ".join(f"rho_l/rho_g = {q:g}" for q in ratios) + " |")
+    print("|---|" + "---|" * len(ratios))
+    for m in args.multipliers:
+        cells = []
+        for q in ratios:
+            r = next(r for r in rows if r["multiplier"] == m and r["density_ratio"] == q)
+            cells.append(f"stable ({r['dt_binding']} limit binds)" if r["stable"] else
+                         f"unstable at step {r['steps']}: " + r["reason"].split(": ", 1)[-1][:90])
+        print(f"| {m:g} (C_acoustic = {min(2.0, 0.25 * m):g}) | " + " | ".join(cells) + " |")
+    return 0
+
+
 def _cmd_analyze(rest: list[str]) -> int:
     from .analysis.cli import main as analyze_main
 
@@ -90,19 +124,22 @@ def _cmd_analyze(rest: list[str]) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .config import KERNELS, VISCOSITIES
+    from .cases.registry import VALIDATION_CASES
+    from .config import KERNELS, VISCOSITIES, VISCOSITY_MEANS
 
     parser = argparse.ArgumentParser(prog="sphstudy", description="SPH for twin-fluid atomizers: validation, "
                                      "benchmarks and analysis.")
     sub = parser.add_subparsers(dest="command", required=True)
 
     v = sub.add_parser("validate", help="run an analytic validation case and report its error")
-    v.add_argument("name", help="poiseuille, couette, taylor_green, hydrostatic or laplace")
+    v.add_argument("name", help="one of: " + ", ".join(VALIDATION_CASES))
     v.add_argument("--n", type=_positive_int, help="resolution: particles across the characteristic length")
     v.add_argument("--threads", type=_positive_int, help="OpenMP threads (default: all cores)")
     v.add_argument("--kernel", choices=KERNELS)
     v.add_argument("--viscosity", choices=VISCOSITIES, help="viscous operator (default: the paper's Eq. 7)")
     v.add_argument("--shifting", type=float, help="particle shifting coefficient A (0: off)")
+    v.add_argument("--viscosity-mean", dest="viscosity_mean", choices=VISCOSITY_MEANS,
+                   help="inter-particle viscosity of two phases (default: the case's)")
     v.add_argument("--p-back", type=float, dest="p_back", help="background pressure [Pa]")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.set_defaults(func=_cmd_validate)
@@ -115,6 +152,17 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--kernel", choices=KERNELS, default="quintic")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=_cmd_bench)
+
+    s = sub.add_parser("stress", help="stability map of the shear layer: time-step safety x density ratio")
+    s.add_argument("--multipliers", type=_float_list, default=[0.5, 1.0, 2.0, 4.0, 8.0],
+                   help="multipliers of the default time-step factors (default 0.5,1,2,4,8)")
+    s.add_argument("--ratios", type=_float_list, default=[1.0, 10.0, 100.0, 1000.0],
+                   help="liquid/gas density ratios (default 1,10,100,1000)")
+    s.add_argument("--n", type=_positive_int, default=8, help="particles across the liquid layer (default 8)")
+    s.add_argument("--steps", type=_positive_int, default=3000, help="steps per run (default 3000)")
+    s.add_argument("--threads", type=_positive_int)
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_stress)
 
     sub.add_parser("analyze", help="analyse a probe file (see `sphstudy analyze --help`)", add_help=False)
     return parser

@@ -13,6 +13,8 @@ import numpy as np
 
 KERNELS = ("quintic", "wendland_c2")
 VISCOSITIES = ("macia2011", "morris1997")
+VISCOSITY_MEANS = ("density_weighted", "harmonic")
+INTERFACE_PRESSURES = ("density_weighted", "sum")
 LATTICES = ("square", "hex")
 KIND_CODES = {"fluid": 0, "wall": 1, "slip_wall": 2, "inflow": 3, "outflow": 4}
 
@@ -68,6 +70,12 @@ class Numerics:
     eta_over_h: float = 0.01
     viscosity: str = "macia2011"  # the paper's Eq. 7 (K = 8), or Morris et al. 1997
     viscous_K: float = 8.0  # Eq. 7 prefactor, 2 (d + 2) in 2D
+    # Inter-particle viscosity of two phases: the paper's (rho_a mu_b + rho_b mu_a) / (rho_a +
+    # rho_b), or the harmonic mean that keeps the shear stress continuous across an interface.
+    viscosity_mean: str = "density_weighted"
+    # Pressure of a pair across an interface: Hu & Adams 2006's density-weighted mean (default;
+    # the paper's plain sum flings gas off the liquid at a density ratio of 1000) or "sum".
+    interface_pressure: str = "density_weighted"
     cfl_acoustic: float = 0.25  # dt <= C h_s / (c + |u|max)
     cfl_viscous: float = 0.125  # dt <= C h_s^2 / nu
     cfl_force: float = 0.25  # dt <= C sqrt(h_s / |a|max)
@@ -84,11 +92,18 @@ class Numerics:
             raise ValueError(f"Numerics.kernel = {self.kernel!r} is unknown: allowed {', '.join(KERNELS)}")
         if self.viscosity not in VISCOSITIES:
             raise ValueError(f"Numerics.viscosity = {self.viscosity!r} is unknown: allowed {', '.join(VISCOSITIES)}")
+        if self.viscosity_mean not in VISCOSITY_MEANS:
+            raise ValueError(f"Numerics.viscosity_mean = {self.viscosity_mean!r} is unknown: allowed "
+                             f"{', '.join(VISCOSITY_MEANS)}")
+        if self.interface_pressure not in INTERFACE_PRESSURES:
+            raise ValueError(f"Numerics.interface_pressure = {self.interface_pressure!r} is unknown: allowed "
+                             f"{', '.join(INTERFACE_PRESSURES)}")
         _check_range("Numerics", "support_over_dx", self.support_over_dx, 1.5, 6.0)
         _check_range("Numerics", "eta_over_h", self.eta_over_h, 0.0, 1.0)
         _check_range("Numerics", "viscous_K", self.viscous_K, 0.0, None, lo_open=True)
+        # Up to 2: beyond the explicit stability limits on purpose, for `sphstudy stress`.
         for name in ("cfl_acoustic", "cfl_viscous", "cfl_force", "cfl_capillary"):
-            _check_range("Numerics", name, getattr(self, name), 0.0, 1.0, lo_open=True)
+            _check_range("Numerics", name, getattr(self, name), 0.0, 2.0, lo_open=True)
         _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
         _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
         _check_range("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)

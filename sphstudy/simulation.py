@@ -35,6 +35,8 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.p_back = float(scene.p_back)
     p.body_force = tuple(map(float, scene.body_force))
     p.surface_tension_phase = scene.surface_tension_phase
+    p.harmonic_viscosity = num.viscosity_mean == "harmonic"
+    p.weighted_interface_pressure = num.interface_pressure == "density_weighted"
     return p
 
 

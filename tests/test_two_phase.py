@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sphstudy.cases import droplet, laplace, taylor_green
+from sphstudy.cases import droplet, laplace, layered_couette, shear_layer_stress, taylor_green
 from sphstudy.simulation import Simulation
 
 
@@ -41,3 +41,25 @@ def test_laplace_pressure_jump_two_radii():
     assert r.extra["error_R"] < 0.03
     assert r.extra["error_R_half"] < 0.06  # 5 particles across: a coarse check of the 1/R law
     assert r.extra["spurious_velocity_over_sigma_mu"] < 0.2
+
+
+def test_layered_couette():
+    r = layered_couette.run(10)
+    # Harmonic inter-particle viscosity and Morris's operator: measured 0.79 % (N = 10) and
+    # 0.46 % (N = 20); the paper's density-weighted mean gives 7-15 %, which this bound rejects.
+    assert r.error < 0.015
+    assert r.extra["max_v_over_U"] < 1e-3
+
+
+def test_shear_layer_survives_20000_steps():
+    r = shear_layer_stress.stress(n=4, steps=20_000)
+    assert r["stable"], r["reason"]
+    assert r["steps"] == 20_000
+    assert r["mass_change"] == 0.0  # particle masses are constant: exact, not approximate
+    assert r["energy_max_over_initial"] <= 1.0 + 1e-3  # unforced and periodic: no energy source
+    assert r["trapped_gas_particles"] == 0
+
+
+def test_stability_map_reports_each_run():
+    rows = shear_layer_stress.stability_map(multipliers=(1.0,), ratios=(10.0,), n=4, steps=50)
+    assert len(rows) == 1 and rows[0]["stable"] and rows[0]["density_ratio"] == pytest.approx(10.0)

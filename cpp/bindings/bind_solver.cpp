@@ -93,7 +93,8 @@ void bind_solver(py::module_& m) {
       .def_readwrite("neighbor_skin", &SolverParams::neighbor_skin)
       .def_readwrite("max_speed", &SolverParams::max_speed)
       .def_readwrite("surface_tension_phase", &SolverParams::surface_tension_phase)
-      .def_readwrite("weighted_interface_pressure", &SolverParams::weighted_interface_pressure);
+      .def_readwrite("weighted_interface_pressure", &SolverParams::weighted_interface_pressure)
+      .def_readwrite("harmonic_viscosity", &SolverParams::harmonic_viscosity);
 
   py::class_<Solver> solver(m, "Solver");
   solver

@@ -143,6 +143,7 @@ template <class Kernel, class Viscosity>
 void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   ForceParams fp;
   fp.weighted_interface_pressure = params_.weighted_interface_pressure;
+  fp.harmonic_viscosity = params_.harmonic_viscosity;
   const Real eta = params_.eta_over_h * kernel.h;
   fp.eta2 = eta * eta;
   fp.g = params_.body_force;

@@ -13,7 +13,19 @@ VALIDATION_CASES = {
     "taylor_green": ("taylor_green", 50, "particles along the periodic box side"),
     "hydrostatic": ("hydrostatic", 20, "particles over the column height"),
     "laplace": ("laplace", 10, "particles across the droplet radius"),
+    "layered_couette": ("layered_couette", 20, "particle rows across the channel"),
+    "shear_layer_stress": ("shear_layer_stress", 16, "particles across the liquid layer"),
 }
+
+
+def default_numerics(name: str):
+    """The numerics a case runs with unless told otherwise (its DEFAULT_NUMERICS, or the paper's)."""
+    from ..config import Numerics
+
+    if name not in VALIDATION_CASES:
+        raise ValueError(f"unknown validation case {name!r}: allowed {', '.join(VALIDATION_CASES)}")
+    mod = import_module(f".{VALIDATION_CASES[name][0]}", __package__)
+    return getattr(mod, "DEFAULT_NUMERICS", Numerics())
 
 
 def run_validation(name: str, n: int | None = None, threads: int | None = None, **options) -> ValidationResult:

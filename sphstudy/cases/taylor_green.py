@@ -65,11 +65,12 @@ def build_scene(n: int = 50, numerics: Numerics | None = None, p_back: float = P
 # strain disorders the lattice within t = 0.1 and the run ends 55-70 % off (measured at
 # N = 25 and 50); A = 32 was the best of 4, 16, 32, 64 at N = 50 and 100.
 SHIFTING = 32.0
+DEFAULT_NUMERICS = Numerics(shifting=SHIFTING)
 
 
 def run(n: int = 50, threads: int | None = None, numerics: Numerics | None = None, p_back: float = P_BACK,
         samples: int = 10) -> ValidationResult:
-    numerics = numerics or Numerics(shifting=SHIFTING)
+    numerics = numerics or DEFAULT_NUMERICS
     scene = build_scene(n, numerics, p_back)
     t0 = time.perf_counter()
     sim = Simulation(scene, threads=threads)

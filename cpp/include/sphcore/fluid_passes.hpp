@@ -68,6 +68,7 @@ struct MorrisViscosity {  // Morris et al. 1997
 
 struct ForceParams {
   bool weighted_interface_pressure = true;  // Hu & Adams 2006 pressure across interfaces
+  bool harmonic_viscosity = false;          // inter-particle viscosity: harmonic or the paper's
   Real eta2 = 0.0;   // eta^2 of the viscous term
   Vec2 g{0.0, 0.0};  // body force per unit mass
 };
@@ -131,7 +132,11 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       }
       if (kb == fluid) {
         Real mu_bar = mua;
-        if constexpr (MultiPhase) mu_bar = terms::mean_viscosity(rhoa, ps.rho[b], mua, phases[ps.phase[b]].mu);
+        if constexpr (MultiPhase) {
+          const Real mub = phases[ps.phase[b]].mu;
+          mu_bar = fp.harmonic_viscosity ? terms::harmonic_viscosity(mua, mub)
+                                         : terms::mean_viscosity(rhoa, ps.rho[b], mua, mub);
+        }
         viscosity(Vb, mu_bar, fp.eta2, dW_r, dx, dy, uxa - ps.vel[2 * b], uya - ps.vel[2 * b + 1], fx, fy);
       } else if (kb == wall) {
         // No-slip wall: the ghost velocity stands for the wall; the wall takes the fluid's mu.

@@ -45,6 +45,9 @@ struct SolverParams {
   // Pressure of a pair of particles of different phases: the density-weighted mean of Hu &
   // Adams 2006 (true) or the plain sum of the paper's Eq. 7 (false).
   bool weighted_interface_pressure = true;
+  // Inter-particle viscosity of two phases: the paper's density-weighted mean (false) or the
+  // harmonic mean (true).
+  bool harmonic_viscosity = false;
 };
 
 // Thrown when a value turns non-finite or explodes; names the step, the particle and the field.

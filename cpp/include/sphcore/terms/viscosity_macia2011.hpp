@@ -12,6 +12,15 @@ inline Real mean_viscosity(Real rho_a, Real rho_b, Real mu_a, Real mu_b) {
   return (rho_a * mu_b + rho_b * mu_a) / (rho_a + rho_b);
 }
 
+// Harmonic mean 2 mu_a mu_b / (mu_a + mu_b) (Cleary 1998): the series resistance of two layers,
+// which keeps the shear stress continuous across an interface. The density-weighted mean above
+// gives a gas particle beside the liquid mu_g + mu_l rho_g / rho_l, 12 mu_g for Table 1, and
+// drags the first gas rows with the liquid (layered_couette: 7 % error against 0.4 %).
+inline Real harmonic_viscosity(Real mu_a, Real mu_b) {
+  const Real s = mu_a + mu_b;
+  return s > 0 ? 2.0 * mu_a * mu_b / s : 0.0;
+}
+
 inline void viscosity_macia2011(Real K, Real Vb, Real mu_bar, Real eta2, Real dW_r, Real dx, Real dy,
                                 Real dux, Real duy, Real& fx, Real& fy) {
   const Real r2 = dx * dx + dy * dy;
