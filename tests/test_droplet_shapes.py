@@ -57,14 +57,14 @@ def test_square_droplet_relaxes_to_a_circle_at_the_laplace_pressure():
 
 def test_oscillating_droplet_period_against_2d_theory():
     r = oscillating_droplet.run(10, threads=1)
-    # Measured (R = 10 dx, 2 periods): T 4.9 % above theory from the fit, 5.3 % from the zero
-    # crossings (0.7 % and 1.1 % at R = 20 dx). Bound 8 %: sigma off by 20 % moves T by 10 %,
+    # Measured (R = 10 dx, 2 periods): T 4.5 % above theory from the fit, 4.6 % from the zero
+    # crossings (2.7 % and 2.8 % at R = 20 dx). Bound 8 %: sigma off by 20 % moves T by 10 %,
     # a lost factor 2 by 41 %; without surface tension nothing oscillates (no crossings, T
-    # infinite) and with the gas density in place of the liquid's T is 30 x shorter.
+    # infinite).
     assert r.extra["zero_crossings"] >= 3
     assert r.error < 0.08
     assert r.extra["error_zero_crossings"] < 0.08
     assert r.extra["amplitude_over_eps_r2"] == pytest.approx(1.0, abs=0.2)
-    # Damping: measured 0.2 to 1.2 of the estimate 4 nu_l / R^2 (see the module docstring);
-    # only an upper bound is asserted: a viscosity 10x too large damps the mode out.
+    # Damping: measured 0.51 of the estimate 4 nu_l / R^2 here, 0.05 at R = 20 dx (see the module
+    # docstring), so only an upper bound is asserted: a viscosity 10x too large damps the mode out.
     assert r.extra["damping_over_estimate"] < 3.0

@@ -21,16 +21,24 @@ gamma is reported beside the estimate 2 n (n - 1) nu_l / R^2 (n = 2: 4 nu_l / R^
 dissipation 2 mu e:e of the inviscid potential flow in the liquid over twice its mean kinetic
 energy (Lamb's method, in 2D): approximate, as it neglects the gas (mu_g / mu_l = 0.03 here) and
 the vortical layer at the interface. The SPH viscous term is a Laplacian of the velocity, which
-vanishes on a potential flow: the damping it gives comes from the interface band alone, and
-the measured rate differs from the estimate (0.2 to 1.2 of it in the runs so far).
+vanishes on a potential flow: the damping it gives comes from the interface band (and the
+particle noise). The
+measured rate is 0.05 to 1.2 of the estimate in the runs so far, and the amplitude does not
+decay monotonically (at R = 20 dx: 1, -0.91, 0.88, -0.97 at the first half periods): something,
+probably the interface's particle noise, feeds the mode about as fast as viscosity drains it
+(not established). The half periods scatter by up to 5 % about their mean at R = 5 um
+(reported as `half_periods_over_theory`), so the fit over the whole run is the measurement.
 
 Radius: R = 5 um, smaller than `droplet.RADIUS`, because the gas's real speed of sound sets the
 step (dt = 0.25 dx / 340 m/s) while the period grows as R^(3/2): the steps per period are about
 4.8e5 n sqrt(R / m), 10 800 at R = 5 um and n = 10 (21 600 at 20 um). At R = 10 dx the period
-error measured 9.8 % at R = 2 um, 5.0 % at 5 um, 4.5 % at 10 um and 4.6 % at 20 um (the last
-over 2 periods): a size effect below 5 um, not from the liquid's compressibility in the
-theory ((omega R / c_l)^2 / 24 = 0.1 % at 5 um), cause not established; 5 um is where it has
-levelled off.
+error measured 9.8 % at R = 2 um, 5.0 % at 5 um, 4.5 % at 10 um (these three over 2.5 periods)
+and 4.6 % at 20 um (2 periods): a size effect below 5 um, cause not established; 5 um is where
+it has levelled off. It is not the liquid's compressibility in the theory ((omega R / c_l)^2 / 24
+= 0.1 % at 5 um), nor the time step (halving cfl_acoustic at 5 um left the signal unchanged to
+3 digits); a stiffer liquid (c_l = 150 m/s at 5 um) made the signal far noisier, not cleaner.
+Measured with the defaults (2 periods): 4.5 % at R = 10 dx, 2.7 % at R = 20 dx (0.7 % from the
+first 1.5 periods alone).
 """
 
 from __future__ import annotations
@@ -52,8 +60,8 @@ REFERENCE = ("2D capillary oscillation of a liquid cylinder, omega^2 = n (n^2 - 
 MODE = 2
 RADIUS = 5e-6  # [m] (see the module docstring)
 EPS = 0.1  # initial amplitude of the mode, relative to R (one dx at R = 10 dx)
-OHNESORGE = 0.03  # mu_l / sqrt(rho_l sigma R): the damping estimate takes 27 % of the amplitude per period
-BOX_OVER_RADIUS = 3.0  # the droplet and its periodic images stay R = 3.3 supports apart
+OHNESORGE = 0.03  # mu_l / sqrt(rho_l sigma R): the damping estimate takes 26 % of the amplitude per period
+BOX_OVER_RADIUS = 3.0  # the interfaces of the droplet and its images stay >= 0.8 R = 2.7 supports apart
 PERIODS = 2.0  # run length in theoretical periods
 SAMPLES_PER_PERIOD = 50
 
@@ -68,9 +76,11 @@ def theory(radius: float, sigma: float, rho_l: float, rho_g: float, nu_l: float,
     """Inviscid angular frequency [rad/s], period [s] and the approximate damping rate [1/s]."""
     omega = float(np.sqrt(mode * (mode**2 - 1) * sigma / ((rho_l + rho_g) * radius**3)))
     gamma = 2.0 * mode * (mode - 1) * nu_l / radius**2
+    # The damped oscillator's period, from sqrt(omega^2 - gamma^2), for comparison only (inf when
+    # overdamped).
+    damped = omega**2 - gamma**2
     return {"omega": omega, "period": 2.0 * np.pi / omega, "gamma": gamma,
-            # the damped oscillator's period, sqrt(omega^2 - gamma^2), for comparison only
-            "period_damped": 2.0 * np.pi / float(np.sqrt(max(omega**2 - gamma**2, 0.0)))}
+            "period_damped": 2.0 * np.pi / float(np.sqrt(damped)) if damped > 0 else float("inf")}
 
 
 def build_scene(n: int = 10, numerics: Numerics | None = None, radius: float = RADIUS, eps: float = EPS,
@@ -134,13 +144,18 @@ def fit_damped_cosine(t: np.ndarray, s: np.ndarray, omega0: float, gamma0: float
             "rms_residual_over_amplitude": float(np.sqrt(np.mean(resid**2)) / max(abs(a), 1e-300))}
 
 
-def zero_crossing_period(t: np.ndarray, s: np.ndarray) -> tuple[float, int]:
-    """(period [s], crossings) from the linearly interpolated sign changes of s: twice the mean
-    spacing of successive crossings; NaN with fewer than two."""
+def zero_crossings(t: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Times [s] where s changes sign, linearly interpolated between samples."""
     t = np.asarray(t, dtype=float)
     s = np.asarray(s, dtype=float)
     k = np.nonzero(np.signbit(s[:-1]) != np.signbit(s[1:]))[0]
-    tz = t[k] - s[k] * (t[k + 1] - t[k]) / (s[k + 1] - s[k])
+    return t[k] - s[k] * (t[k + 1] - t[k]) / (s[k + 1] - s[k])
+
+
+def zero_crossing_period(t: np.ndarray, s: np.ndarray) -> tuple[float, int]:
+    """(period [s], crossings) from the sign changes of s: twice the mean spacing of successive
+    crossings; NaN with fewer than two."""
+    tz = zero_crossings(t, s)
     if len(tz) < 2:
         return float("nan"), len(tz)
     return float(2.0 * (tz[-1] - tz[0]) / (len(tz) - 1)), len(tz)
@@ -181,6 +196,7 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
                "period_theory_damped_s": th["period_damped"],
                "period_zero_crossings_s": period_zc, "zero_crossings": crossings,
                "error_zero_crossings": abs(period_zc - th["period"]) / th["period"],
+               "half_periods_over_theory": (2.0 * np.diff(zero_crossings(times, s - offset)) / th["period"]).tolist(),
                "damping_rate_1_s": fit["gamma"], "damping_rate_estimate_1_s": th["gamma"],
                "damping_over_estimate": fit["gamma"] / th["gamma"],
                "amplitude_over_eps_r2": fit["amplitude"] / (eps * r_eq**2),

@@ -15,6 +15,8 @@ VALIDATION_CASES = {
     "laplace": ("laplace", 10, "particles across the droplet radius"),
     "layered_couette": ("layered_couette", 20, "particle rows across the channel"),
     "shear_layer_stress": ("shear_layer_stress", 16, "particles across the liquid layer"),
+    "square_droplet": ("square_droplet", 10, "particles across the radius of the circle of equal area"),
+    "oscillating_droplet": ("oscillating_droplet", 10, "particles across the droplet radius"),
 }
 
 

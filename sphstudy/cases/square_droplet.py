@@ -7,11 +7,13 @@ Why: with L1's 0.2 Pa s the droplet is strongly overdamped (Oh = mu / sqrt(rho s
 R = 20 um) and creeps to the circle on the visco-capillary time mu R / sigma = 62 us = 42 000
 steps at R = 10 dx (the gas's c = 340 m/s sets dt = 1.5 ns). At 0.02 Pa s, Oh = 0.5: near
 critical damping of the square's leading deviation (the n = 4 mode), which is the quickest way
-to the circle; t_r = mu R / sigma = 6.2 us, and the run is RELAXATION_TIMES of it.
+to the circle; t_r = mu R / sigma = 6.2 us, and the run is RELAXATION_TIMES = 3 of it. Measured:
+the circularity's distance to its final value falls e-fold in about 0.4 t_r, and it changes by
+less than 1e-3 after 2 t_r (4e-4 over the last t_r at R = 10 dx, 6e-4 at 20 dx).
 
 Circularity: the outer boundary radius of the liquid in N_BINS angular bins about its centre of
 mass, r_k = (largest distance of a liquid particle in bin k) + dx / 2, and
-circularity = 1 - std(r_k) / mean(r_k). It is 1 for a circle and 1 - 0.113 for a square
+circularity = 1 - std(r_k) / mean(r_k). It is 1 for a circle and 1 - 0.105 for a square
 (r = a / cos(theta)); on the lattice at R = 10 dx the initial square gives 0.877 and a lattice
 circle 0.988 (0.875 and 0.997 at 20 dx). (The ratio of the principal second moments, used by
 `droplet.circularity`, is 1 for both a square and a circle and cannot tell them apart.)
@@ -21,6 +23,9 @@ min(r_k) / max(r_k) is reported beside it (0.73 for the square, 0.97 for the lat
 relaxation time (the acoustic ringing of the liquid, period 2 R / c_l = 0.8 us, moves a single
 sample by about 2 %); dp as in `laplace` (liquid inside R_eq - support minus gas beyond
 R_eq + support).
+
+Measured (defaults): R = 10 dx: error 0.92 %, circularity 0.877 -> 0.992 (min/max 0.73 -> 0.978);
+R = 20 dx: error 0.07 %, circularity 0.875 -> 0.996 (0.74 -> 0.990).
 """
 
 from __future__ import annotations
