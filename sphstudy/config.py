@@ -110,6 +110,40 @@ class Numerics:
         _check_range("Numerics", "max_speed", self.max_speed, 0.0, None, unit="m/s")
 
 
+HOOP_FORMS = ("off", "paper", "consistent")
+
+
+@dataclass(frozen=True)
+class SliceTerms:
+    """The 3D terms of a 2D slice through the axis of an axisymmetric flow (paper Eqs. 10-12).
+
+    ``hoop``: the artificial hoop surface tension of Eq. 10, "paper" (sigma / |y|) or
+    "consistent" (the second principal curvature n_y / y), or "off". ``cylindrical_viscosity``:
+    the extra terms of the cylindrical Laplacian (Eqs. 11-12). Both are damped by
+    eps_y = 1 - exp(-y^2 / h^2), h the kernel support, and the hoop term by
+    eps_x = (1 - x / L_c)^0.2 on 0 <= x <= L_c (x from ``x_origin``), zero beyond;
+    ``hoop_length`` = L_c [m], 0 meaning eps_x = 1 everywhere (periodic test cases).
+    (The eps_y of the paper uses h = 3 dx, its kernel cut-off: ``axis_damping_over_dx``.)
+    """
+
+    hoop: str = "off"
+    cylindrical_viscosity: bool = False
+    axis_y: float = 0.0  # [m]
+    x_origin: float = 0.0  # [m]
+    hoop_length: float = 0.0  # [m]
+    # h of eps_y in units of dx: the paper's h = 3 dx. A smaller h switches the terms off over a
+    # thinner band around the axis (see hagen_poiseuille).
+    axis_damping_over_dx: float = 3.0
+
+    def __post_init__(self) -> None:
+        _check_range("SliceTerms", "axis_damping_over_dx", self.axis_damping_over_dx, 0.0, 10.0, lo_open=True)
+        if self.hoop not in HOOP_FORMS:
+            raise ValueError(f"SliceTerms.hoop = {self.hoop!r} is unknown: allowed {', '.join(HOOP_FORMS)}")
+        _check_range("SliceTerms", "axis_y", self.axis_y, unit="m")
+        _check_range("SliceTerms", "x_origin", self.x_origin, unit="m")
+        _check_range("SliceTerms", "hoop_length", self.hoop_length, 0.0, None, unit="m")
+
+
 @dataclass(frozen=True, eq=False)
 class Scene:
     """Everything the solver needs: geometry, phases, particles, forcing and numerics.
@@ -137,6 +171,7 @@ class Scene:
     body_force: tuple[float, float] = (0.0, 0.0)  # [m/s^2]
     numerics: Numerics = field(default_factory=Numerics)
     lattice: str = "square"  # initial arrangement ("square" or "hex"), sets the wall volume
+    slice_terms: SliceTerms = field(default_factory=SliceTerms)
 
     def __post_init__(self) -> None:
         self.validate()
@@ -193,6 +228,9 @@ class Scene:
         if not np.any(self.kind == KIND_CODES["fluid"]):
             raise ValueError(f"{o} has no fluid particle")
         _check_range(o, "p_back", self.p_back, 0.0, None, unit="Pa")
+        if self.slice_terms.hoop != "off" and self.surface_tension_phase < 0:
+            raise ValueError(f"{o}.slice_terms.hoop = {self.slice_terms.hoop!r} needs surface tension: give the liquid "
+                             "phase a sigma > 0 and add a second phase")
         for d in range(2):
             _check_range(o, f"body_force[{d}]", self.body_force[d], unit="m/s^2")
 

@@ -37,6 +37,12 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.surface_tension_phase = scene.surface_tension_phase
     p.harmonic_viscosity = num.viscosity_mean == "harmonic"
     p.weighted_interface_pressure = num.interface_pressure == "density_weighted"
+    st = scene.slice_terms
+    p.hoop_curvature = {"off": _core.HoopCurvature.OFF, "paper": _core.HoopCurvature.PAPER,
+                        "consistent": _core.HoopCurvature.CONSISTENT}[st.hoop]
+    p.cylindrical_viscosity = bool(st.cylindrical_viscosity)
+    p.axis_y, p.x_origin, p.hoop_length = float(st.axis_y), float(st.x_origin), float(st.hoop_length)
+    p.axis_damping_over_dx = float(st.axis_damping_over_dx)
     return p
 
 

@@ -1,4 +1,4 @@
-"""Two-phase flow with surface tension (groundwork of the two-phase issue)."""
+"""Two-phase flow at density ratio 1000 with surface tension."""
 
 import numpy as np
 import pytest

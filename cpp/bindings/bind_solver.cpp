@@ -58,6 +58,11 @@ void bind_solver(py::module_& m) {
       .def_readwrite("gamma", &Phase::gamma)
       .def_readwrite("mu", &Phase::mu);
 
+  py::enum_<terms::HoopCurvature>(m, "HoopCurvature")
+      .value("OFF", terms::HoopCurvature::Off)
+      .value("PAPER", terms::HoopCurvature::Paper)
+      .value("CONSISTENT", terms::HoopCurvature::Consistent);
+
   py::enum_<ViscosityKind>(m, "ViscosityKind")
       .value("MACIA2011", ViscosityKind::Macia2011)
       .value("MORRIS1997", ViscosityKind::Morris1997);
@@ -94,7 +99,13 @@ void bind_solver(py::module_& m) {
       .def_readwrite("max_speed", &SolverParams::max_speed)
       .def_readwrite("surface_tension_phase", &SolverParams::surface_tension_phase)
       .def_readwrite("weighted_interface_pressure", &SolverParams::weighted_interface_pressure)
-      .def_readwrite("harmonic_viscosity", &SolverParams::harmonic_viscosity);
+      .def_readwrite("harmonic_viscosity", &SolverParams::harmonic_viscosity)
+      .def_readwrite("hoop_curvature", &SolverParams::hoop_curvature)
+      .def_readwrite("cylindrical_viscosity", &SolverParams::cylindrical_viscosity)
+      .def_readwrite("axis_y", &SolverParams::axis_y)
+      .def_readwrite("x_origin", &SolverParams::x_origin)
+      .def_readwrite("hoop_length", &SolverParams::hoop_length)
+      .def_readwrite("axis_damping_over_dx", &SolverParams::axis_damping_over_dx);
 
   py::class_<Solver> solver(m, "Solver");
   solver

@@ -44,6 +44,8 @@ Solver::Solver(SolverParams params, std::vector<Phase> phases) : params_(params)
     nu_max_ = std::max(nu_max_, ph.mu / ph.rho0);
   }
   max_speed_ = params_.max_speed > 0 ? params_.max_speed : 10.0 * c_max_;
+  if (params_.hoop_curvature != terms::HoopCurvature::Off && params_.surface_tension_phase < 0)
+    throw std::invalid_argument("the hoop curvature term needs surface tension (a phase with sigma > 0)");
   const int st = params_.surface_tension_phase;
   if (st >= 0) {
     if (st >= static_cast<int>(phases_.size()) || phases_.size() < 2)
@@ -58,6 +60,15 @@ Solver::Solver(SolverParams params, std::vector<Phase> phases) : params_(params)
   // Start the list stride at 1.4x the lattice neighbour count pi (R/dx)^2.
   const Real r_list = params_.support_over_dx + params_.neighbor_skin;
   nl_.set_initial_stride(static_cast<int>(1.25 * M_PI * r_list * r_list) + 8);
+}
+
+terms::SliceGeometry Solver::slice_geometry() const {
+  terms::SliceGeometry g;
+  g.axis_y = params_.axis_y;
+  g.x_origin = params_.x_origin;
+  g.hoop_length = params_.hoop_length;
+  g.h_damp = params_.axis_damping_over_dx * params_.dx;
+  return g;
 }
 
 Real Solver::smoothing_length() const {
@@ -134,8 +145,11 @@ void Solver::compute_state(const Kernel& kernel) {
   if (surface_tension_) {
     terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_);
     terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_);
-    terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_);
+    terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, params_.hoop_curvature,
+                                     slice_geometry());
   }
+  if (params_.cylindrical_viscosity)
+    terms::cylindrical_viscosity(ps_, nl_, params_.domain, kernel, phases_, ghost_vel_, slice_geometry());
   timers_.forces += omp_get_wtime() - t0;
 }
 

@@ -17,6 +17,10 @@ VALIDATION_CASES = {
     "shear_layer_stress": ("shear_layer_stress", 16, "particles across the liquid layer"),
     "square_droplet": ("square_droplet", 10, "particles across the radius of the circle of equal area"),
     "oscillating_droplet": ("oscillating_droplet", 10, "particles across the droplet radius"),
+    "hagen_poiseuille": ("hagen_poiseuille", 40, "particle rows across the pipe diameter"),
+    "jet_laplace": ("jet_laplace", 10, "particles across the column radius"),
+    "axis_droplet": ("axis_droplet", 10, "particles across the droplet radius"),
+    "rayleigh_plateau": ("rayleigh_plateau", 8, "particles across the column radius"),
 }
 
 

@@ -48,6 +48,11 @@ struct SolverParams {
   // Inter-particle viscosity of two phases: the paper's density-weighted mean (false) or the
   // harmonic mean (true).
   bool harmonic_viscosity = false;
+  // The 3D terms of a 2D slice of an axisymmetric flow (paper Eqs. 10-12), off by default.
+  terms::HoopCurvature hoop_curvature = terms::HoopCurvature::Off;
+  bool cylindrical_viscosity = false;
+  Real axis_y = 0.0, x_origin = 0.0, hoop_length = 0.0;  // [m]; hoop_length <= 0: eps_x = 1
+  Real axis_damping_over_dx = 3.0;  // h of eps_y = 1 - exp(-y^2/h^2) in dx (the paper's h = 3 dx)
 };
 
 // Thrown when a value turns non-finite or explodes; names the step, the particle and the field.
@@ -111,6 +116,7 @@ class Solver {
   template <class Kernel> void compute_state(const Kernel& kernel);
   template <class Kernel, class Viscosity> void compute_forces(const Kernel& kernel, const Viscosity& viscosity);
   void apply_shifting(Real dt);
+  terms::SliceGeometry slice_geometry() const;
   template <class Kernel> void step_with(const Kernel& kernel, Real dt_cap);
   void rebuild_neighbors(bool force = false);
   void check_finite_and_bounded();

@@ -29,8 +29,16 @@
 #include "../domain.hpp"
 #include "../neighbor_search.hpp"
 #include "../particles.hpp"
+#include "cylindrical_viscosity.hpp"
 
 namespace sphcore::terms {
+
+// The second principal curvature of a 2D slice of an axisymmetric interface (paper Eq. 10).
+enum class HoopCurvature : std::int32_t {
+  Off = 0,
+  Paper = 1,       // f += eps_x eps_y (sigma / |y|) delta n   (n into the liquid), the paper's
+  Consistent = 2,  // f += -eps_x eps_y sigma (n_y / y) delta n: the hoop curvature n_r / r
+};
 
 struct InterfaceField {
   std::vector<Index> particles;  // fluid particles within one support of another phase
@@ -117,10 +125,14 @@ void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& d
   }
 }
 
-// Adds -sigma kappa delta n / rho_a to the acceleration of every interface particle.
+// Adds -sigma kappa delta n / rho_a to the acceleration of every interface particle, and the
+// hoop term of a 2D slice when asked. The two hoop forms agree where the normal is radial
+// (n_y / y = -1 / |y| on a straight jet) and differ where it is not: on a droplet centred on the
+// axis n_y / y = -1 / R everywhere (the sphere's 2 sigma / R), while 1 / |y| grows towards the axis.
 template <class Kernel>
 void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
-                               Real sigma, const InterfaceField& itf) {
+                               Real sigma, const InterfaceField& itf, HoopCurvature hoop = HoopCurvature::Off,
+                               const SliceGeometry& geo = SliceGeometry{}) {
   const Index m = static_cast<Index>(itf.particles.size());
   const Real* nrm = itf.normal.data();
 #pragma omp parallel for schedule(static)
@@ -148,7 +160,15 @@ void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Doma
     const Real det = a00 * a11 - a01 * a01;
     if (!(det > 1e-12 * (a00 * a00 + a11 * a11))) continue;  // degenerate neighbour set
     // trace(G A^-1) with A^-1 = [a11 -a01; -a01 a00] / det.
-    const Real kappa = (g00 * a11 - g01 * a01 - g10 * a01 + g11 * a00) / det;  // div n
+    Real kappa = (g00 * a11 - g01 * a01 - g10 * a01 + g11 * a00) / det;  // div n
+    if (hoop != HoopCurvature::Off) {
+      const Real y = ya - geo.axis_y;
+      const Real eps = geo.eps_x(xa) * geo.eps_y(y);
+      if (eps > 0 && y != 0) {
+        // Both written as a curvature added to div n, so that f = -sigma kappa delta n.
+        kappa += hoop == HoopCurvature::Paper ? -eps / std::abs(y) : eps * na[1] / y;  // Eq. 10
+      }
+    }
     const Real s = -sigma * kappa * na[2] / ps.rho[a];  // Eq. 7 per unit mass
     ps.acc[2 * a] += s * na[0];
     ps.acc[2 * a + 1] += s * na[1];

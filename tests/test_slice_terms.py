@@ -1,0 +1,60 @@
+"""The 3D terms of a 2D slice: hoop curvature (Eq. 10) and cylindrical viscosity (Eqs. 11-12)."""
+
+import dataclasses
+
+import pytest
+
+from sphstudy.cases import hagen_poiseuille, jet_slice, rayleigh_plateau, taylor_green
+from sphstudy.config import SliceTerms
+from sphstudy.simulation import Simulation
+
+
+def test_terms_are_off_by_default_and_hoop_needs_surface_tension():
+    scene = taylor_green.build_scene(12)
+    assert scene.slice_terms == SliceTerms()
+    with pytest.raises(ValueError, match="needs surface tension"):
+        dataclasses.replace(scene, slice_terms=SliceTerms(hoop="paper"))
+    with pytest.raises(ValueError, match="SliceTerms.hoop = 'round' is unknown"):
+        SliceTerms(hoop="round")
+
+
+def test_cylindrical_viscosity_leaves_a_flow_without_radial_shear_alone():
+    # A uniform stream has du/dy = 0 and v = 0: the correction must add nothing to it.
+    scene = taylor_green.build_scene(16)
+    still = dataclasses.replace(scene, velocities=scene.velocities * 0 + (1.0, 0.0), density=scene.density * 0 + 1.0,
+                                slice_terms=SliceTerms(cylindrical_viscosity=True, axis_y=0.5))
+    sim = Simulation(still)
+    assert abs(sim.accelerations).max() < 1e-9
+
+
+def test_hagen_poiseuille_needs_the_cylindrical_correction():
+    r = hagen_poiseuille.run(20)
+    # 10 particles across the radius: corrected 1.9 % (h = 0.5 dx), the planar channel 0.9 %;
+    # the corrected run compared with the planar solution would be 50 % off, and vice versa.
+    assert r.error < 0.03
+    assert r.extra["error_planar_without_correction"] < 0.02
+    assert r.extra["error_with_paper_damping_h_3dx"] > r.error  # the paper's eps_y band costs accuracy
+
+
+def test_jet_laplace_hoop_term_gives_the_cylinder_pressure():
+    r = jet_slice.run_jet(10)
+    # With the hoop term dp = 0.975 sigma / R (2.5 %); without it the slice is a flat sheet, dp = 0.
+    assert r.error < 0.05
+    assert abs(r.extra["dp_without_hoop_over_laplace"]) < 0.01
+
+
+def test_axis_droplet_consistent_hoop_gives_the_sphere_pressure():
+    dp, exact, _ = jet_slice.droplet_jump(10, "consistent", 1.0)
+    assert dp / exact == pytest.approx(1.0, abs=0.02)  # measured 0.9997
+    dp_paper, _, _ = jet_slice.droplet_jump(10, "paper", 3.0)
+    assert dp_paper / exact > 1.1  # the paper's sigma / |y| overestimates it (measured +18 %)
+
+
+def test_rayleigh_plateau_grows_only_with_the_hoop_term():
+    jet = rayleigh_plateau.growth(8, 0.7, "paper", samples=10)
+    sheet = rayleigh_plateau.growth(8, 0.7, "off", samples=10)
+    # ka = 0.7: measured 1.09 x Rayleigh's inviscid rate (1.17 x Weber's) with the hoop term; the
+    # sheet without it oscillates and ends below its start.
+    assert 0.7 < jet["rate_1_s"] / jet["rayleigh_1_s"] < 1.4
+    assert jet["amplitude_end"] > 2 * jet["amplitude_start"]
+    assert sheet["amplitude_max_over_start"] < 1.1
