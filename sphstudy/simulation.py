@@ -109,6 +109,42 @@ class Simulation:
         mass[~fluid] = target[ids[~fluid]] * v_wall
         self._solver.initialize()
 
+    # --- particle set ---------------------------------------------------------------------
+    def add_particles(self, positions, velocities, phase, kind, density=None, wall_velocity=None) -> None:
+        """Appends particles (m, m/s; phase index and kind code per particle), with masses from
+        ``density`` [kg/m^3] (default: each phase's rho0) times the lattice volume dx^2.
+        Views taken before are invalid afterwards."""
+        positions = np.ascontiguousarray(positions, dtype=np.float64).reshape(-1, 2)
+        n = len(positions)
+        phase = np.ascontiguousarray(np.broadcast_to(phase, (n,)), dtype=np.int32)
+        kind = np.ascontiguousarray(np.broadcast_to(kind, (n,)), dtype=np.int32)
+        if np.any((phase < 0) | (phase >= len(self.scene.phases))):
+            raise ValueError(f"phase must be in 0..{len(self.scene.phases) - 1}")
+        if not np.all(np.isin(kind, list(KIND_CODES.values()))):
+            raise ValueError(f"kind must be one of {KIND_CODES}")
+        lo, hi = np.asarray(self.scene.domain_lo), np.asarray(self.scene.domain_hi)
+        outside = np.any((positions < lo) | (positions > hi), axis=1)
+        if np.any(outside):
+            raise ValueError(f"positions[{int(np.argmax(outside))}] is outside the domain")
+        rho0 = np.array([ph.rho0 for ph in self.scene.phases])[phase]
+        rho = rho0 if density is None else np.broadcast_to(np.asarray(density, dtype=np.float64), (n,))
+        vol = np.full(n, self.scene.dx**2)
+        vel = np.ascontiguousarray(np.broadcast_to(velocities, (n, 2)), dtype=np.float64)
+        wv = np.zeros((n, 2)) if wall_velocity is None else np.ascontiguousarray(
+            np.broadcast_to(wall_velocity, (n, 2)), dtype=np.float64)
+        self._solver.add_particles(positions, vel, np.ascontiguousarray(rho * vol), vol, phase, kind, wv)
+
+    def remove_particles(self, mask: np.ndarray) -> None:
+        """Removes the particles where ``mask`` is True (an outflow). Views taken before are invalid."""
+        mask = np.ascontiguousarray(mask, dtype=bool)
+        if mask.shape != (self.n_particles,):
+            raise ValueError(f"mask must have shape ({self.n_particles},), got {mask.shape}")
+        self._solver.remove_particles(mask)
+
+    def reserve(self, n: int) -> None:
+        """Makes room for n particles: adding up to n then moves no array."""
+        self._solver.reserve(int(n))
+
     # --- stepping -------------------------------------------------------------------------
     def step(self, n: int = 1) -> None:
         """Advances ``n`` steps of the adaptive time step."""

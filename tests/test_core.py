@@ -121,3 +121,35 @@ def test_advance_to_lands_on_the_requested_time():
     sim = Simulation(poiseuille.build_scene(8))
     sim.advance_to(0.0123)
     assert sim.time == pytest.approx(0.0123, rel=1e-12)
+
+
+def test_particles_can_be_added_and_removed_between_steps():
+    scene = taylor_green.build_scene(16)
+    sim = Simulation(scene)
+    n0 = sim.n_particles
+    sim.reserve(n0 + 100)
+    buffer_before = sim.positions.__array_interface__["data"][0]
+    sim.step(2)
+    # An inflow adds a row; no reallocation within the reserved capacity.
+    row = np.column_stack([np.linspace(0.01, 0.99, 16), np.full(16, 0.5 / 16)])
+    sim.add_particles(row, (0.0, 0.0), phase=0, kind=0)
+    assert sim.n_particles == n0 + 16
+    assert sim.positions.__array_interface__["data"][0] == buffer_before
+    assert sorted(sim.ids)[-1] == n0 + 15  # new particles get fresh ids
+    sim.step(2)
+    # An outflow removes particles; the survivors keep their ids and fields.
+    remove = np.asarray(sim.positions[:, 0]) > 0.9
+    keep_ids = set(np.asarray(sim.ids)[~remove])
+    keep_speed = dict(zip(np.asarray(sim.ids)[~remove], np.hypot(*np.asarray(sim.velocities)[~remove].T)))
+    sim.remove_particles(remove)
+    assert sim.n_particles == n0 + 16 - int(remove.sum())
+    assert set(sim.ids) == keep_ids
+    assert all(np.hypot(*v) == keep_speed[i] for i, v in zip(sim.ids, np.asarray(sim.velocities)))
+    sim.step(2)  # the solver rebuilds its lists and state for the new set
+    assert np.all(np.isfinite(sim.density))
+
+
+def test_removing_with_a_wrong_mask_is_refused():
+    sim = Simulation(taylor_green.build_scene(12))
+    with pytest.raises(ValueError, match="mask must have shape"):
+        sim.remove_particles(np.zeros(3, bool))

@@ -142,6 +142,17 @@ void bind_solver(py::module_& m) {
            py::arg("vol").noconvert(), py::arg("phase").noconvert(), py::arg("kind").noconvert(),
            py::arg("wall_vel").noconvert(), "Appends particles (float64 / int32 arrays); returns the first index.")
       .def("summation_volumes", &Solver::summation_volumes, py::call_guard<py::gil_scoped_release>())
+      .def("remove_particles", [](Solver& s, py::array_t<bool, py::array::c_style> mask) {
+             Particles& ps = s.particles();
+             require_shape(mask, ps.size(), 1, "mask");
+             std::vector<std::uint8_t> flag(mask.data(), mask.data() + mask.size());
+             ps.remove_flagged(flag);
+             s.particles_changed();
+           }, py::arg("mask").noconvert(),
+           "Removes the particles where mask is True, keeping the order of the others (no reallocation).")
+      .def("reserve", [](Solver& s, Index n) { s.particles().reserve(n); }, py::arg("n"),
+           "Reserves room for n particles, so that adding up to n does not reallocate (or move the views).")
+      .def_property_readonly("capacity", [](const Solver& s) { return s.particles().rho.capacity(); })
       .def("particles_changed", &Solver::particles_changed,
            "Marks positions or the particle set as edited: the next step rebuilds neighbour lists and state.")
       .def("initialize", &Solver::initialize, py::call_guard<py::gil_scoped_release>())

@@ -105,17 +105,4 @@ double NeighborList::mean_count() const {
   return s / count_.size();
 }
 
-std::vector<std::vector<Index>> brute_force_neighbors(const Particles& ps, const Domain& dom, Real support) {
-  const Index n = ps.size();
-  std::vector<std::vector<Index>> out(n);
-  for (Index i = 0; i < n; ++i)
-    for (Index j = 0; j < n; ++j) {
-      if (i == j) continue;
-      Real dx = ps.pos[2 * i] - ps.pos[2 * j], dy = ps.pos[2 * i + 1] - ps.pos[2 * j + 1];
-      dom.wrap_displacement(dx, dy);
-      if (dx * dx + dy * dy < support * support) out[i].push_back(j);
-    }
-  return out;
-}
-
 }  // namespace sphcore

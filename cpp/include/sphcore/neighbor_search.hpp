@@ -49,7 +49,4 @@ class NeighborList {
   std::vector<Index> count_, index_;
 };
 
-// O(n^2) reference search for tests.
-std::vector<std::vector<Index>> brute_force_neighbors(const Particles& ps, const Domain& domain, Real support);
-
 }  // namespace sphcore
