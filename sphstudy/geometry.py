@@ -67,3 +67,16 @@ def hex_lattice(x0: float, x1: float, y0: float, y1: float, row_spacing: float) 
         xs = x0 + (np.arange(nx) + 0.25) * a + shift
         rows.append(np.column_stack([xs, np.full(nx, (j + 0.5) * s)]))
     return np.concatenate(rows)
+
+
+def hex_channel(height: float, rows: int, support_over_dx: float) -> dict:
+    """Spacings of a periodic channel of `rows` hexagonal rows across `height` [m]:
+    row spacing s, in-row spacing a, equivalent dx = sqrt(a s), the wall rows that reach one
+    kernel support beyond each wall, and a periodic length of whole spacings holding 4 supports
+    (3 are the minimum)."""
+    s = height / rows
+    a = hex_spacing(s)
+    dx = float(math.sqrt(a * s))
+    layers = int(math.ceil(support_over_dx * dx / s))
+    nx = int(math.ceil(4 * support_over_dx * dx / a))
+    return {"s": s, "a": a, "dx": dx, "wall_rows": layers, "length": nx * a}

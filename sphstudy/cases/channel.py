@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..config import KIND_CODES, Numerics, Phase, Scene
-from ..geometry import hex_lattice, hex_spacing, particle_block, stack_blocks
+from ..geometry import hex_channel, hex_lattice, particle_block, stack_blocks
 
 # Morris 1997 set-up: L = 1 mm, nu = 1e-6 m^2/s, rho = 1000 kg/m^3.
 L = 1.0e-3  # channel width [m]
@@ -52,13 +52,8 @@ def channel_scene(name: str, n: int, body_force: float, top_wall_speed: float,
     past each other into a drag (Wang & Hu 2025); `--p-back` sweeps it.
     """
     numerics = numerics or Numerics()
-    s = L / n
-    a = hex_spacing(s)
-    dx = float(np.sqrt(a * s))
-    layers = int(np.ceil(numerics.support_over_dx * dx / s))
-    # The periodic length must hold 3 kernel supports (4 keeps a margin), in whole spacings.
-    nx = int(np.ceil(4 * numerics.support_over_dx * dx / a))
-    lx = nx * a
+    g = hex_channel(L, n, numerics.support_over_dx)
+    s, dx, layers, lx = g["s"], g["dx"], g["wall_rows"], g["length"]
     # c chosen so that the acoustic and viscous time-step limits are alike (the flow is
     # viscous-dominated; Mach = u_max / c ~ 1e-3 keeps density variations negligible).
     u_ref = max(F_BODY * L**2 / (8 * NU), top_wall_speed, 1e-12)

@@ -10,7 +10,7 @@ import time
 import numpy as np
 
 from ..config import KIND_CODES, Numerics, Scene
-from ..geometry import hex_lattice, hex_spacing, particle_block, stack_blocks
+from ..geometry import hex_channel, hex_lattice, particle_block, stack_blocks
 from ..simulation import Simulation
 from . import fluids
 from .validation_result import ValidationResult
@@ -34,12 +34,8 @@ def exact_profile(y: np.ndarray, h_l: float, mu_l: float, mu_g: float) -> np.nda
 def build_scene(n: int = 20, numerics: Numerics | None = None, p_back: float = 0.0) -> Scene:
     """n hexagonal rows across the channel, the lower half liquid."""
     numerics = numerics or Numerics()
-    s = H / n
-    a = hex_spacing(s)
-    dx = float(np.sqrt(a * s))
-    layers = int(np.ceil(numerics.support_over_dx * dx / s))
-    nx = int(np.ceil(4 * numerics.support_over_dx * dx / a))
-    lx = nx * a
+    g = hex_channel(H, n, numerics.support_over_dx)
+    s, dx, layers, lx = g["s"], g["dx"], g["wall_rows"], g["length"]
     h_l = (n // 2) * s
     liq, gas = fluids.liquid_phase(), fluids.gas_phase()
     blocks = [
