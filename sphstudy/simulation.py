@@ -6,7 +6,6 @@ import numpy as np
 
 from . import _core
 from .config import KIND_CODES, Scene
-from .eos import tait_density  # noqa: F401  (re-exported for scene builders)
 
 NumericalBlowUp = _core.NumericalBlowUp
 _KERNEL_KINDS = {"quintic": _core.KernelKind.QUINTIC, "wendland_c2": _core.KernelKind.WENDLAND_C2}
