@@ -6,7 +6,7 @@ add_library(sphcore STATIC
 )
 target_include_directories(sphcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sphcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_compile_options(sphcore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-O3 -Wall -Wextra -fno-math-errno>)
+target_compile_options(sphcore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-O3 -Wall -Wextra -fno-math-errno -fno-trapping-math -fno-signed-zeros -fassociative-math>)
 option(SPHSTUDY_NATIVE "Optimise for the building machine (-march=native)" ON)
 if(SPHSTUDY_NATIVE)
   target_compile_options(sphcore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
