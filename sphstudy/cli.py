@@ -117,6 +117,31 @@ def _cmd_stress(args) -> int:
     return 0
 
 
+def _cmd_cases(args) -> int:
+    from .cases.table import rows
+
+    records = rows()
+    if args.json:
+        print(json.dumps(records, default=_json_default))
+        return 0
+
+    def fmt(v, spec):
+        return "-" if v is None else format(v, spec)
+
+    print(f"{'case':<6} {'nozzle':<6} {'liquid':<8} {'mdot_g':>6} {'U_g':>6} {'GLR':>4} {'Re_g':>7} {'We':>5} "
+          f"{'Oh':>5} {'M':>6}   {'paper Re_g/We/M':<18} {'exp. mode':<12} {'paper sim. mode':<12}")
+    print(f"{'':<6} {'':<6} {'':<8} {'kg/h':>6} {'m/s':>6} {'-':>4} {'x1000':>7} {'-':>5} {'-':>5} {'-':>6}")
+    for r in records:
+        pr = r["printed"]
+        paper = "/".join(fmt(pr[k], "g") for k in ("Re_g_k", "We", "M"))
+        re_k = r["Re_g"] / 1000
+        print(f"{r['case']:<6} {r['nozzle']:<6} {r['liquid']:<8} {r['mdot_gas_kg_h']:>6g} {r['U_gas_m_s']:>6.1f} "
+              f"{fmt(r['GLR'], '.1f'):>4} {re_k:>7.1f} {fmt(r['We'], '.0f'):>5} {fmt(r['Oh'], '.2f'):>5} "
+              f"{fmt(r['M'], '.2f'):>6}   {paper:<18} {r['mode_experiment'] or '-':<12} "
+              f"{r['mode_paper_simulation'] or '-':<12}")
+    return 0
+
+
 def _cmd_analyze(rest: list[str]) -> int:
     from .analysis.cli import main as analyze_main
 
@@ -163,6 +188,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--threads", type=_positive_int)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_stress)
+
+    c = sub.add_parser("cases", help="the paper's Table 2 with Eq. 1's numbers computed from the inputs")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=_cmd_cases)
 
     sub.add_parser("analyze", help="analyse a probe file (see `sphstudy analyze --help`)", add_help=False)
     return parser

@@ -49,3 +49,11 @@ def test_bad_input_exits_2_with_a_message(capsys, argv, message):
 def test_console_script_is_installed():
     out = subprocess.run([sys.executable, "-m", "sphstudy.cli", "--help"], capture_output=True, text=True)
     assert out.returncode == 0 and "validate" in out.stdout and "analyze" in out.stdout
+
+
+def test_cases_table(capsys):
+    assert main(["cases", "--json"]) == 0
+    records = json.loads(capsys.readouterr().out)
+    assert [r["case"] for r in records][:3] == ["PG6", "PG8", "PL4"] and len(records) == 13
+    pl6 = next(r for r in records if r["case"] == "PL6")
+    assert round(pl6["We"]) == 393 and pl6["mode_experiment"] == "Puls."
