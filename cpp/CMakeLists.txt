@@ -3,6 +3,7 @@ add_library(sphcore STATIC
   src/particles.cpp
   src/neighbor_search.cpp
   src/solver.cpp
+  src/open_boundaries.cpp
 )
 target_include_directories(sphcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sphcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -142,6 +142,44 @@ def _cmd_cases(args) -> int:
     return 0
 
 
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+def _cmd_run(args) -> int:
+    from pathlib import Path
+
+    from .atomizer.presets import preset
+    from .atomizer.run import AtomizerRun, RunError
+    from .cases.table import CASES
+
+    if args.case not in CASES:
+        print(f"sphstudy run: error: unknown case {args.case!r}; allowed: {', '.join(CASES)}", file=sys.stderr)
+        return 2
+    try:
+        p = preset(args.preset).replace(dx=args.dx, t_end=args.t_end, sample_rate=args.sample_rate,
+                                        frame_rate=args.frame_rate, snapshot_rate=args.snapshot_rate,
+                                        checkpoint_interval=args.checkpoint_every, threads=args.threads,
+                                        inflow_turbulence=args.inflow_turbulence)
+        if args.frame_rate is None and p.frame_rate > p.sample_rate:
+            p = p.replace(frame_rate=p.sample_rate)
+        run = AtomizerRun(args.case, p, Path(args.out), progress=not args.no_progress)
+        record = run.run(resume=args.resume)
+    except RunError as exc:
+        print(f"sphstudy run: error: {exc}", file=sys.stderr)
+        return 2
+    _print_record({k: v for k, v in record.items() if k != "mass_balance"}
+                  | {"mass_balance_residual": record["mass_balance"]["relative_residual_max"],
+                     "outputs": str(Path(args.out) / f"{args.case}.nc")}, args.json)
+    return 0
+
+
 def _cmd_analyze(rest: list[str]) -> int:
     from .analysis.cli import main as analyze_main
 
@@ -192,6 +230,31 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("cases", help="the paper's Table 2 with Eq. 1's numbers computed from the inputs")
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=_cmd_cases)
+
+    from .atomizer.presets import PRESETS
+    from .cases.table import CASES
+
+    r = sub.add_parser("run", help="simulate a Table 2 case of the paper (atomizer scene)",
+                       description="Simulate a Table 2 case; writes OUT/CASE.nc (probes, LDA line, images, "
+                       "mass balance), OUT/CASE.json, OUT/CASE.png and OUT/CASE.checkpoint.npz.")
+    r.add_argument("case", help="one of: " + ", ".join(CASES))
+    r.add_argument("--preset", default="smoke", choices=list(PRESETS),
+                   help="resolution and duration (default smoke; see the README)")
+    r.add_argument("--out", default="results/runs", help="output folder (default results/runs)")
+    r.add_argument("--resume", action="store_true", help="continue from OUT/CASE.checkpoint.npz if it exists")
+    r.add_argument("--dx", type=_positive_float, help="override: particle spacing [m]")
+    r.add_argument("--t-end", dest="t_end", type=_positive_float, help="override: simulated time [s]")
+    r.add_argument("--sample-rate", dest="sample_rate", type=_positive_float, help="override: probes/LDA rate [Hz]")
+    r.add_argument("--frame-rate", dest="frame_rate", type=_positive_float, help="override: image rate [Hz]")
+    r.add_argument("--snapshot-rate", dest="snapshot_rate", type=float, help="override: particle snapshots [Hz]")
+    r.add_argument("--checkpoint-every", dest="checkpoint_every", type=_positive_float,
+                   help="override: wall-clock seconds between checkpoints")
+    r.add_argument("--inflow-turbulence", dest="inflow_turbulence", type=float,
+                   help="override: gas inflow fluctuation intensity u'/U in [0, 0.5]")
+    r.add_argument("--threads", type=_positive_int, help="override: OpenMP threads")
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.add_argument("--json", action="store_true", help="print the run record as one JSON object")
+    r.set_defaults(func=_cmd_run)
 
     sub.add_parser("analyze", help="analyse a probe file (see `sphstudy analyze --help`)", add_help=False)
     return parser

@@ -144,6 +144,40 @@ class SliceTerms:
         _check_range("SliceTerms", "hoop_length", self.hoop_length, 0.0, None, unit="m")
 
 
+@dataclass(frozen=True)
+class InflowSpec:
+    """A velocity inlet: Kind "inflow" particles of visibility ``group`` that become fluid when
+    they cross the plane through ``origin`` [m] normal to ``direction``; ``length`` [m] is the
+    buffer's depth (at least one kernel support)."""
+
+    group: int
+    origin: tuple[float, float]
+    direction: tuple[float, float]
+    length: float
+
+
+@dataclass(frozen=True)
+class OutletSpec:
+    """A constant-pressure (p_back) outlet: fluid crossing the plane through ``origin`` [m]
+    along ``direction`` becomes Kind "outflow" and is removed ``length`` [m] beyond it; its
+    outward speed is at least ``min_speed`` [m/s]."""
+
+    origin: tuple[float, float]
+    direction: tuple[float, float]
+    length: float
+    min_speed: float = 0.0
+
+
+@dataclass(frozen=True)
+class OpenBoundaries:
+    """Inlets, an outlet and the x [m] beyond which duct fluid joins group 0 (see
+    ``Scene.group``)."""
+
+    inflows: tuple[InflowSpec, ...] = ()
+    outlet: OutletSpec | None = None
+    release_x: float = math.inf
+
+
 @dataclass(frozen=True, eq=False)
 class Scene:
     """Everything the solver needs: geometry, phases, particles, forcing and numerics.
@@ -172,6 +206,11 @@ class Scene:
     numerics: Numerics = field(default_factory=Numerics)
     lattice: str = "square"  # initial arrangement ("square" or "hex"), sets the wall volume
     slice_terms: SliceTerms = field(default_factory=SliceTerms)
+    # Visibility group per particle (None: all 0, everything sees everything). Fluid of group
+    # k > 0 sees fluid of group 0 and particles of group k only; walls of group k are seen by
+    # group k only. This is how a nozzle wall thinner than the kernel support is represented.
+    group: np.ndarray | None = None
+    open_boundaries: OpenBoundaries = field(default_factory=OpenBoundaries)
 
     def __post_init__(self) -> None:
         self.validate()
@@ -209,6 +248,23 @@ class Scene:
                 raise ValueError(f"{o}.density[{i}] = {self.density[i]} kg/m^3 must be > 0")
         if self.wall_velocity is not None:
             self._check_array("wall_velocity", self.wall_velocity, (n, 2))
+        if self.group is not None:
+            self._check_array("group", self.group, (n,))
+            if np.any(self.group < 0):
+                raise ValueError(f"{o}.group[{int(np.argmax(self.group < 0))}] must be >= 0")
+        support = self.numerics.support_over_dx * self.dx
+        inflow_groups = set()
+        for k, b in enumerate(self.open_boundaries.inflows):
+            if b.length < support:
+                raise ValueError(f"{o}.open_boundaries.inflows[{k}].length = {b.length:g} m is out of range: "
+                                 f"allowed >= the kernel support {support:g} m")
+            inflow_groups.add(b.group)
+        is_inflow = self.kind == KIND_CODES["inflow"]
+        if np.any(is_inflow):
+            groups = np.zeros(n, dtype=int) if self.group is None else self.group
+            missing = set(np.unique(groups[is_inflow]).tolist()) - inflow_groups
+            if missing:
+                raise ValueError(f"{o}: inflow particles in group(s) {sorted(missing)} have no InflowSpec")
         bad = (self.phase < 0) | (self.phase >= len(self.phases))
         if np.any(bad):
             i = int(np.argmax(bad))

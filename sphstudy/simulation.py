@@ -42,6 +42,15 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.cylindrical_viscosity = bool(st.cylindrical_viscosity)
     p.axis_y, p.x_origin, p.hoop_length = float(st.axis_y), float(st.x_origin), float(st.hoop_length)
     p.axis_damping_over_dx = float(st.axis_damping_over_dx)
+    ob = scene.open_boundaries
+    p.visibility_groups = scene.group is not None and bool(np.any(scene.group))
+    p.inflows = [_core.InflowBuffer(int(b.group), tuple(map(float, b.origin)), tuple(map(float, b.direction)),
+                                    float(b.length)) for b in ob.inflows]
+    if ob.outlet is not None:
+        o = ob.outlet
+        p.outlet = _core.Outlet(tuple(map(float, o.origin)), tuple(map(float, o.direction)), float(o.length),
+                                float(o.min_speed))
+    p.release_x = float(ob.release_x)
     return p
 
 
@@ -71,7 +80,7 @@ class Simulation:
     the particle count changes: read the property again after that.
     """
 
-    def __init__(self, scene: Scene, threads: int | None = None):
+    def __init__(self, scene: Scene, threads: int | None = None, state: dict | None = None):
         scene.validate()
         if threads is not None:
             if int(threads) < 1:
@@ -80,6 +89,9 @@ class Simulation:
         self.scene = scene
         phases = [_core.Phase(ph.rho0, ph.c, ph.gamma, ph.mu, ph.sigma) for ph in scene.phases]
         self._solver = _core.Solver(_solver_params(scene), phases)
+        if state is not None:
+            self._restore(state)
+            return
         n = scene.n_particles
         kind = scene.kind.astype(np.int32)
         phase = scene.phase.astype(np.int32)
@@ -92,6 +104,8 @@ class Simulation:
             np.ascontiguousarray(scene.positions, dtype=np.float64),
             np.ascontiguousarray(scene.velocities, dtype=np.float64),
             np.ascontiguousarray(target * vol_lattice), vol_lattice, phase, kind, wall_vel)
+        if scene.group is not None:
+            self._solver.group[:] = scene.group
         # Masses from the summation volume (Eq. 5): the scene starts exactly at its target
         # density, hence at its target pressure, with no start-up transient. The solver may
         # reorder particles here, so targets are matched through the particle ids.
@@ -106,7 +120,70 @@ class Simulation:
         v_wall = lattice_volume(scene)
         self.volume[~fluid] = v_wall
         mass[~fluid] = target[ids[~fluid]] * v_wall
+        self.density[~fluid] = target[ids[~fluid]]
+        # Outflow particles hold the outlet's pressure; the others get theirs in initialize().
+        self.pressure[self.kind == KIND_CODES["outflow"]] = scene.p_back
         self._solver.initialize()
+
+    # --- checkpoints ----------------------------------------------------------------------
+    _STATE_FIELDS = ("pos", "vel", "acc", "wall_vel", "rho", "p", "mass", "vol", "phase", "kind", "id", "group")
+
+    def state(self) -> dict:
+        """Everything needed to continue this run bit for bit (copies of the particle fields,
+        the time, the counters and the positions the neighbour lists were built at)."""
+        s = self._solver
+        if s.list_stale:
+            raise RuntimeError("state() right after editing particles: take one step first")
+        out = {name: np.array(getattr(s, name)) for name in self._STATE_FIELDS}
+        out.update(time=s.time, steps=s.steps, list_builds=s.list_builds, last_reorder_step=s.last_reorder_step,
+                   travel_since_build=s.travel_since_build, positions_at_build=s.positions_at_build,
+                   mass_in=np.array(s.mass_in), mass_out=np.array(s.mass_out), next_id=s.next_id)
+        return out
+
+    def _restore(self, state: dict) -> None:
+        s = self._solver
+        n = len(state["pos"])
+        zeros = np.zeros(n)
+        s.add_particles(np.ascontiguousarray(state["pos"]), np.ascontiguousarray(state["vel"]), zeros.copy(),
+                        np.ones(n), np.ascontiguousarray(state["phase"], dtype=np.int32),
+                        np.ascontiguousarray(state["kind"], dtype=np.int32), np.ascontiguousarray(state["wall_vel"]))
+        for name in self._STATE_FIELDS:
+            getattr(s, name)[:] = state[name]
+        s.restore(float(state["time"]), int(state["steps"]), int(state["list_builds"]),
+                  int(state["last_reorder_step"]), float(state["travel_since_build"]),
+                  np.ascontiguousarray(state["positions_at_build"], dtype=np.float64),
+                  [float(v) for v in state["mass_in"]], [float(v) for v in state["mass_out"]], int(state["next_id"]))
+
+    # --- sampling and bookkeeping ---------------------------------------------------------
+    def sample(self, points: np.ndarray, liquid_phase: int = -1) -> np.ndarray:
+        """(m, 4) Shepard-interpolated kernel weight, volume fraction of ``liquid_phase``, u and v
+        [m/s] at (m, 2) points [m]; points with no fluid nearby get weight ~0 and zeros."""
+        pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+        return self._solver.sample(pts, int(liquid_phase))
+
+    @property
+    def mass_in(self) -> np.ndarray:
+        """Mass per unit depth that entered through inflow buffers, per phase [kg/m]."""
+        return np.array(self._solver.mass_in)
+
+    @property
+    def mass_out(self) -> np.ndarray:
+        """Mass per unit depth that left through the outlet, per phase [kg/m]."""
+        return np.array(self._solver.mass_out)
+
+    def fluid_mass_by_phase(self) -> np.ndarray:
+        """Fluid mass per unit depth now, per phase [kg/m]."""
+        return np.array(self._solver.fluid_mass_by_phase())
+
+    @property
+    def group(self) -> np.ndarray:
+        """(n,) visibility group (view)."""
+        return self._solver.group
+
+    @property
+    def wall_velocity(self) -> np.ndarray:
+        """(n, 2) prescribed velocity of wall and buffer particles [m/s] (view)."""
+        return self._solver.wall_vel
 
     # --- particle set ---------------------------------------------------------------------
     def add_particles(self, positions, velocities, phase, kind, density=None, wall_velocity=None) -> None:

@@ -8,6 +8,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+
+#include "sphcore/sampling.hpp"
 #include "sphcore/solver.hpp"
 
 namespace py = pybind11;
@@ -75,6 +78,37 @@ void bind_solver(py::module_& m) {
       .def_readwrite("capillary", &TimeStepFactors::capillary)
       .def_readwrite("dt_max", &TimeStepFactors::dt_max);
 
+  py::class_<boundary::InflowBuffer>(m, "InflowBuffer")
+      .def(py::init([](std::int32_t group, std::array<double, 2> origin, std::array<double, 2> direction, double length) {
+             boundary::InflowBuffer b;
+             b.group = group;
+             b.origin = {origin[0], origin[1]};
+             const double norm = std::hypot(direction[0], direction[1]);
+             if (!(norm > 0)) throw py::value_error("InflowBuffer.direction must be non-zero");
+             if (!(length > 0)) throw py::value_error("InflowBuffer.length must be > 0");
+             b.direction = {direction[0] / norm, direction[1] / norm};
+             b.length = length;
+             return b;
+           }),
+           py::arg("group"), py::arg("origin"), py::arg("direction"), py::arg("length"))
+      .def_readonly("group", &boundary::InflowBuffer::group)
+      .def_readonly("length", &boundary::InflowBuffer::length);
+
+  py::class_<boundary::Outlet>(m, "Outlet")
+      .def(py::init([](std::array<double, 2> origin, std::array<double, 2> direction, double length, double min_speed) {
+             boundary::Outlet o;
+             o.enabled = true;
+             o.origin = {origin[0], origin[1]};
+             const double norm = std::hypot(direction[0], direction[1]);
+             if (!(norm > 0)) throw py::value_error("Outlet.direction must be non-zero");
+             if (!(length > 0)) throw py::value_error("Outlet.length must be > 0");
+             o.direction = {direction[0] / norm, direction[1] / norm};
+             o.length = length;
+             o.min_speed = min_speed;
+             return o;
+           }),
+           py::arg("origin"), py::arg("direction"), py::arg("length"), py::arg("min_speed") = 0.0);
+
   py::class_<SolverParams>(m, "SolverParams")
       .def(py::init<>())
       .def_property("domain_lo", [](const SolverParams& p) { return std::array<double, 2>{p.domain.lo.x(), p.domain.lo.y()}; },
@@ -105,7 +139,14 @@ void bind_solver(py::module_& m) {
       .def_readwrite("axis_y", &SolverParams::axis_y)
       .def_readwrite("x_origin", &SolverParams::x_origin)
       .def_readwrite("hoop_length", &SolverParams::hoop_length)
-      .def_readwrite("axis_damping_over_dx", &SolverParams::axis_damping_over_dx);
+      .def_readwrite("axis_damping_over_dx", &SolverParams::axis_damping_over_dx)
+      .def_readwrite("visibility_groups", &SolverParams::visibility_groups)
+      .def_property("inflows", [](const SolverParams& p) { return p.open_boundaries.inflows; },
+                    [](SolverParams& p, std::vector<boundary::InflowBuffer> v) { p.open_boundaries.inflows = std::move(v); })
+      .def_property("outlet", [](const SolverParams& p) { return p.open_boundaries.outlet; },
+                    [](SolverParams& p, boundary::Outlet o) { p.open_boundaries.outlet = o; })
+      .def_property("release_x", [](const SolverParams& p) { return p.open_boundaries.release_x; },
+                    [](SolverParams& p, double x) { p.open_boundaries.release_x = x; });
 
   py::class_<Solver> solver(m, "Solver");
   solver
@@ -201,7 +242,41 @@ void bind_solver(py::module_& m) {
       .def("kinetic_energy", &Solver::kinetic_energy)
       .def("max_fluid_speed", &Solver::max_fluid_speed)
       .def("total_fluid_mass", &Solver::total_fluid_mass)
-      .def_property_readonly("size", [](const Solver& s) { return s.particles().size(); });
+      .def_property_readonly("size", [](const Solver& s) { return s.particles().size(); })
+      .def("sample", [](Solver& s, DArr points, int liquid_phase) {
+             require_shape(points, points.ndim() == 2 ? points.shape(0) : -1, 2, "points");
+             std::vector<Real> pts(points.data(), points.data() + points.size());
+             std::vector<Real> out;
+             {
+               py::gil_scoped_release release;
+               out = s.sample(pts, liquid_phase);
+             }
+             py::array_t<Real> a({points.shape(0), static_cast<py::ssize_t>(kSampleColumns)});
+             std::copy(out.begin(), out.end(), a.mutable_data());
+             return a;
+           }, py::arg("points").noconvert(), py::arg("liquid_phase"),
+           "(m, 4) Shepard-interpolated weight, liquid fraction, u, v at (m, 2) points (a new array).")
+      .def_property_readonly("mass_in", &Solver::mass_in, "Mass that entered per phase [kg/m].")
+      .def_property_readonly("mass_out", &Solver::mass_out, "Mass that left per phase [kg/m].")
+      .def("fluid_mass_by_phase", &Solver::fluid_mass_by_phase, "Fluid mass per phase [kg/m].")
+      .def_property_readonly("positions_at_build", [](const Solver& s) {
+        const auto& v = s.positions_at_build();
+        return py::array_t<Real>({static_cast<py::ssize_t>(v.size() / 2), py::ssize_t{2}}, v.data());
+      }, "(n, 2) positions the neighbour lists were last built at (a copy).")
+      .def_property_readonly("travel_since_build", &Solver::travel_since_build)
+      .def_property_readonly("last_reorder_step", &Solver::last_reorder_step)
+      .def_property_readonly("next_id", [](const Solver& s) { return s.particles().next_id(); })
+      .def("restore", [](Solver& s, double time, long steps, long list_builds, long last_reorder_step, double travel,
+                         DArr pos_at_build, std::vector<Real> mass_in, std::vector<Real> mass_out, std::int32_t next_id) {
+             require_shape(pos_at_build, s.particles().size(), 2, "positions_at_build");
+             std::vector<Real> pb(pos_at_build.data(), pos_at_build.data() + pos_at_build.size());
+             py::gil_scoped_release release;
+             s.restore(time, steps, list_builds, last_reorder_step, travel, pb, mass_in, mass_out, next_id);
+           }, py::arg("time"), py::arg("steps"), py::arg("list_builds"), py::arg("last_reorder_step"),
+           py::arg("travel_since_build"), py::arg("positions_at_build").noconvert(), py::arg("mass_in"),
+           py::arg("mass_out"), py::arg("next_id"),
+           "Resumes from a checkpoint: call after loading every particle field.")
+      .def_property_readonly("list_stale", [](const Solver& s) { return !std::isfinite(s.travel_since_build()); });
 
   bind_field_view(solver, "pos", &Particles::pos, 2, "(n, 2) positions [m]");
   bind_field_view(solver, "vel", &Particles::vel, 2, "(n, 2) velocities [m/s]");
@@ -214,5 +289,6 @@ void bind_solver(py::module_& m) {
   bind_field_view(solver, "phase", &Particles::phase, 1, "(n,) phase index");
   bind_field_view(solver, "kind", &Particles::kind, 1, "(n,) particle kind");
   bind_field_view(solver, "id", &Particles::id, 1, "(n,) particle id");
+  bind_field_view(solver, "group", &Particles::group, 1, "(n,) visibility group (0: sees all fluid)");
 
 }

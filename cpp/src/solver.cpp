@@ -8,6 +8,7 @@
 
 #include "sphcore/boundary/walls_adami2012.hpp"
 #include "sphcore/fluid_passes.hpp"
+#include "sphcore/sampling.hpp"
 
 namespace sphcore {
 
@@ -89,6 +90,8 @@ void Solver::rebuild_neighbors(bool force) {
   const Real skin = params_.neighbor_skin * params_.dx;
   if (!force && 2.0 * travel_since_build_ < skin) return;
   const double t0 = omp_get_wtime();
+  if (params_.open_boundaries.active())
+    boundary::update_open_boundaries(ps_, params_.open_boundaries, phases_, params_.p_back, mass_);
   const Real radius = list_radius();
   grid_.build(ps_, params_.domain, radius);
   if (params_.reorder_interval > 0 &&
@@ -99,7 +102,8 @@ void Solver::rebuild_neighbors(bool force) {
     grid_.build(ps_, params_.domain, radius);
     last_reorder_step_ = steps_;
   }
-  nl_.build(ps_, grid_, radius);
+  nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  pos_at_build_ = ps_.pos;
   travel_since_build_ = 0.0;
   ++list_builds_;
   timers_.neighbours += omp_get_wtime() - t0;
@@ -274,8 +278,9 @@ void Solver::step_with(const Kernel& kernel, Real dt_cap) {
   // Forces at the new positions with the half-step velocity, then the closing half kick.
   compute_state(kernel);
   t0 = omp_get_wtime();
+  const Index n_new = ps_.size();  // open boundaries may have added or removed particles
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
+  for (Index i = 0; i < n_new; ++i) {
     if (!ps_.is_fluid(i)) continue;
     ps_.vel[2 * i] += 0.5 * dt * ps_.acc[2 * i];
     ps_.vel[2 * i + 1] += 0.5 * dt * ps_.acc[2 * i + 1];
@@ -373,6 +378,52 @@ Real Solver::max_fluid_speed() const {
   for (Index i = 0; i < n; ++i)
     if (ps_.is_fluid(i)) m = std::max(m, std::hypot(ps_.vel[2 * i], ps_.vel[2 * i + 1]));
   return m;
+}
+
+std::vector<Real> Solver::sample(const std::vector<Real>& points, int liquid_phase) {
+  if (points.size() % 2) throw std::invalid_argument("points must hold (x, y) pairs");
+  if (!initialized_) initialize();
+  with_kernel(params_, [&](const auto& k) {
+    sample_points(ps_, grid_, params_.domain, k, points, liquid_phase, 1e-6, sample_out_);
+  });
+  return sample_out_;
+}
+
+std::vector<Real> Solver::fluid_mass_by_phase() const {
+  std::vector<Real> m(phases_.size(), 0.0);
+  for (Index i = 0; i < ps_.size(); ++i)
+    if (ps_.is_fluid(i)) m[ps_.phase[i]] += ps_.mass[i];
+  return m;
+}
+
+void Solver::restore(Real time, long steps, long list_builds, long last_reorder_step, Real travel_since_build,
+                     const std::vector<Real>& positions_at_build, const std::vector<Real>& mass_in,
+                     const std::vector<Real>& mass_out, std::int32_t next_id) {
+  if (positions_at_build.size() != ps_.pos.size())
+    throw std::invalid_argument("positions_at_build must have one (x, y) pair per particle");
+  if (mass_in.size() > phases_.size() || mass_out.size() > phases_.size())
+    throw std::invalid_argument("mass counters have more entries than phases");
+  time_ = time;
+  steps_ = steps;
+  list_builds_ = list_builds;
+  last_reorder_step_ = last_reorder_step;
+  mass_.in = mass_in;
+  mass_.out = mass_out;
+  mass_.in.resize(phases_.size(), 0.0);
+  mass_.out.resize(phases_.size(), 0.0);
+  ps_.set_next_id(next_id);
+  // The list and grid exactly as they were built: from the positions of the last build, in the
+  // current particle order (no open-boundary update, no reordering).
+  std::vector<Real> now = ps_.pos;
+  std::copy(positions_at_build.begin(), positions_at_build.end(), ps_.pos.begin());
+  const Real radius = list_radius();
+  grid_.build(ps_, params_.domain, radius);
+  nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  pos_at_build_ = positions_at_build;
+  std::copy(now.begin(), now.end(), ps_.pos.begin());
+  travel_since_build_ = travel_since_build;
+  update_time_step();
+  initialized_ = true;
 }
 
 Real Solver::total_fluid_mass() const {

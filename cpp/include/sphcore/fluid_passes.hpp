@@ -97,6 +97,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
   const std::int32_t *kind = ps.kind.data(), *phase = ps.phase.data();
   constexpr auto wall = static_cast<std::int32_t>(Kind::Wall);
   constexpr auto fluid = static_cast<std::int32_t>(Kind::Fluid);
+  constexpr auto buffer_kind = static_cast<std::int32_t>(Kind::Inflow);
 #pragma omp parallel for schedule(static)
   for (Index a = 0; a < n; ++a) {
     if (!ps.is_fluid(a)) continue;
@@ -121,7 +122,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
         // effective p_b so that the pair force stays antisymmetric. With the plain sum of
         // Eq. 7 a gas particle beside the liquid feels the liquid's pressure through 1 / rho_gas
         // and is flung off the interface (measured: 1000x larger spurious currents).
-        if (fp.weighted_interface_pressure && phase[b] != phase[a] && ps.is_fluid(b)) {
+        if (fp.weighted_interface_pressure && phase[b] != phase[a] && is_fluid_like(kind[b])) {
           const Real rhob = rho[b];
           pb = 2.0 * (rhob * pa + rhoa * pb) / (rhoa + rhob) - pa;
         }
@@ -152,6 +153,15 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       } else if (kb == wall) {
         // No-slip wall: the ghost velocity stands for the wall; the wall takes the fluid's mu.
         viscosity(Vb, mua, fp.eta2, dW_r, dx, dy, uxa - ghost[2 * b], uya - ghost[2 * b + 1], fx, fy);
+      } else if (kb >= buffer_kind) {
+        // Open-boundary buffer particle: a fluid particle whose velocity is prescribed.
+        Real mu_bar = mua;
+        if constexpr (MultiPhase) {
+          const Real mub = phases[phase[b]].mu;
+          mu_bar = fp.harmonic_viscosity ? terms::harmonic_viscosity(mua, mub)
+                                         : terms::mean_viscosity(rhoa, rho[b], mua, mub);
+        }
+        viscosity(Vb, mu_bar, fp.eta2, dW_r, dx, dy, uxa - ghost[2 * b], uya - ghost[2 * b + 1], fx, fy);
       }
     }
     ps.acc[2 * a] = fx / rhoa + fp.g.x();      // Eq. 6

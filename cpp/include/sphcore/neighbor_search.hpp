@@ -36,7 +36,15 @@ class CellGrid {
 class NeighborList {
  public:
   // Builds the lists of every particle within `support` (strictly closer than it).
-  void build(const Particles& ps, const CellGrid& grid, Real support);
+  // With `use_groups`, a pair is kept only if it is visible (see `visible`).
+  void build(const Particles& ps, const CellGrid& grid, Real support, bool use_groups = false);
+  // Two particles interact if they are in the same group, or if both are fluid-like and one of
+  // them is in group 0 (the open cavity). So a duct's fluid sees only its own walls and the
+  // free fluid beyond the nozzle exit, never another duct through a separator thinner than the
+  // support; walls are seen only by fluid of their own group.
+  static bool visible(std::int32_t ga, std::int32_t ka, std::int32_t gb, std::int32_t kb) {
+    return ga == gb || (is_fluid_like(ka) && is_fluid_like(kb) && (ga == 0 || gb == 0));
+  }
   Index count(Index i) const { return count_[i]; }
   const Index* begin(Index i) const { return &index_[static_cast<std::size_t>(i) * stride_]; }
   int stride() const { return stride_; }

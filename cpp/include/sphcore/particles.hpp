@@ -18,6 +18,10 @@ struct Particles {
   std::vector<Real> wall_vel;  // prescribed velocity of wall particles (zero for fluid)
   std::vector<Real> rho, p, mass, vol;
   std::vector<std::int32_t> phase, kind, id;
+  // Visibility group (see NeighborList::build): 0 for particles that see everything, k > 0 for
+  // those that belong to duct k of a nozzle, so that fluids on the two sides of a wall thinner
+  // than the kernel support do not interact through it.
+  std::vector<std::int32_t> group;
 
   Index size() const { return static_cast<Index>(rho.size()); }
 
@@ -33,6 +37,8 @@ struct Particles {
   Vec2 position(Index i) const { return {pos[2 * i], pos[2 * i + 1]}; }
   Vec2 velocity(Index i) const { return {vel[2 * i], vel[2 * i + 1]}; }
   bool is_fluid(Index i) const { return kind[i] == static_cast<std::int32_t>(Kind::Fluid); }
+  std::int32_t next_id() const { return next_id_; }
+  void set_next_id(std::int32_t n) { next_id_ = n; }
 
  private:
   std::int32_t next_id_ = 0;

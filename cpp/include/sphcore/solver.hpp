@@ -12,6 +12,7 @@
 #include "kernels.hpp"
 #include "neighbor_search.hpp"
 #include "particles.hpp"
+#include "boundary/open_boundaries.hpp"
 #include "terms/surface_tension_adami2010.hpp"
 
 namespace sphcore {
@@ -53,6 +54,11 @@ struct SolverParams {
   bool cylindrical_viscosity = false;
   Real axis_y = 0.0, x_origin = 0.0, hoop_length = 0.0;  // [m]; hoop_length <= 0: eps_x = 1
   Real axis_damping_over_dx = 3.0;  // h of eps_y = 1 - exp(-y^2/h^2) in dx (the paper's h = 3 dx)
+  // Inflow buffers, the outlet and the release plane of duct groups (open_boundaries.hpp);
+  // with none, the update is never called.
+  boundary::OpenBoundaryParams open_boundaries;
+  // Restrict pairs by Particles::group (NeighborList::visible); off, groups are ignored.
+  bool visibility_groups = false;
 };
 
 // Thrown when a value turns non-finite or explodes; names the step, the particle and the field.
@@ -105,6 +111,25 @@ class Solver {
   // Call after adding, removing or moving particles by hand: the next step rebuilds the lists.
   void particles_changed() { travel_since_build_ = std::numeric_limits<Real>::infinity(); initialized_ = false; }
   const PhaseTimers& timers() const { return timers_; }
+
+  // Shepard-interpolated (weight, liquid fraction, u, v) at points (x0, y0, x1, y1, ...).
+  std::vector<Real> sample(const std::vector<Real>& points, int liquid_phase);
+  // Mass per unit depth [kg/m] that entered through the inflow buffers and left through the
+  // outlet, and that the fluid holds now, per phase.
+  const std::vector<Real>& mass_in() const { return mass_.in; }
+  const std::vector<Real>& mass_out() const { return mass_.out; }
+  std::vector<Real> fluid_mass_by_phase() const;
+
+  // Checkpointing. The state a step needs beyond the particle fields is the time, the step
+  // count, the mass counters and the neighbour list, which is rebuilt exactly from the
+  // positions it was built at: a restored run then repeats an uninterrupted one bit for bit.
+  const std::vector<Real>& positions_at_build() const { return pos_at_build_; }
+  Real travel_since_build() const { return travel_since_build_; }
+  long last_reorder_step() const { return last_reorder_step_; }
+  // Call after loading every particle field (acc included) of a checkpoint.
+  void restore(Real time, long steps, long list_builds, long last_reorder_step, Real travel_since_build,
+               const std::vector<Real>& positions_at_build, const std::vector<Real>& mass_in,
+               const std::vector<Real>& mass_out, std::int32_t next_id);
   void reset_timers() { timers_ = PhaseTimers{}; }
 
   // Diagnostics over fluid particles.
@@ -141,6 +166,8 @@ class Solver {
   bool initialized_ = false;
   TimeStepLimits limits_{};
   PhaseTimers timers_;
+  boundary::MassCounters mass_;
+  std::vector<Real> pos_at_build_, sample_out_;
 };
 
 }  // namespace sphcore

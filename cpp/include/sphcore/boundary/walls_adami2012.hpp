@@ -7,6 +7,10 @@
 // prescribed wall velocity (their Eqs. 22-23):  u~_w = 2 u_w - sum_f u_f W_wf / sum_f W_wf.
 // Free-slip walls take part in the pressure force but not in the viscous force (their
 // Section 2.3), so they exert no shear. A wall particle with no fluid neighbour keeps p_back.
+// Buffer particles of open boundaries take part too: an inflow particle gets the same
+// extrapolated pressure (a zero-gradient pressure at a velocity inlet) and its own prescribed
+// velocity as ghost velocity; an outflow particle keeps the pressure it was given (p_back, a
+// constant-pressure outlet) and its frozen velocity.
 #pragma once
 #include <vector>
 #include "../domain.hpp"
@@ -22,7 +26,14 @@ void update_walls_adami2012(Particles& ps, const NeighborList& nl, const Domain&
   ghost_vel.resize(2 * static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
   for (Index w = 0; w < n; ++w) {
-    if (ps.kind[w] == static_cast<std::int32_t>(Kind::Fluid)) continue;
+    const std::int32_t kw = ps.kind[w];
+    if (kw == static_cast<std::int32_t>(Kind::Fluid)) continue;
+    const bool buffer = kw >= static_cast<std::int32_t>(Kind::Inflow);
+    if (buffer) {
+      ghost_vel[2 * w] = ps.wall_vel[2 * w];
+      ghost_vel[2 * w + 1] = ps.wall_vel[2 * w + 1];
+      if (kw == static_cast<std::int32_t>(Kind::Outflow)) continue;
+    }
     const Real xw = ps.pos[2 * w], yw = ps.pos[2 * w + 1];
     Real sW = 0, sp = 0, srx = 0, sry = 0, sux = 0, suy = 0;
     const Index* nb = nl.begin(w);
@@ -42,7 +53,9 @@ void update_walls_adami2012(Particles& ps, const NeighborList& nl, const Domain&
       suy += ps.vel[2 * f + 1] * W;
     }
     const Real uwx = ps.wall_vel[2 * w], uwy = ps.wall_vel[2 * w + 1];
-    if (sW > 0) {
+    if (buffer) {
+      ps.p[w] = sW > 0 ? (sp + g.x() * srx + g.y() * sry) / sW : p_back;
+    } else if (sW > 0) {
       // Walls move at a prescribed constant velocity here, so a_w = 0.
       ps.p[w] = (sp + g.x() * srx + g.y() * sry) / sW;  // Adami 2012 Eq. 27
       ghost_vel[2 * w] = 2.0 * uwx - sux / sW;           // Eq. 22-23

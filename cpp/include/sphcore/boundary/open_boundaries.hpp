@@ -1,0 +1,56 @@
+// Open boundaries with buffer layers: velocity inlets that create particles and a
+// constant-pressure outlet that removes them.
+//
+// An inflow buffer is a band of Kind::Inflow particles, at least one kernel support deep, that
+// move with their prescribed velocity and complete the support of the fluid beside the inlet.
+// When one crosses the buffer's edge plane it becomes fluid and a copy re-enters the buffer one
+// buffer length upstream, so the buffer keeps its lattice and the inflow rate is exactly the
+// prescribed one. A fluid particle that crosses the outlet plane becomes Kind::Outflow: its
+// pressure is set to p_back (the paper's constant-pressure outlet), its velocity is frozen
+// (with a least outward speed, so that it cannot drift back), and it is removed once it is one
+// buffer length beyond the plane. The mass that enters and leaves is counted per phase.
+//
+// The update runs when the neighbour lists are rebuilt (every few steps, when particles may
+// have moved half the Verlet skin), so a scene with open boundaries keeps the skin's saving;
+// a particle is then at most skin / 2 past a plane before it is converted.
+#pragma once
+#include <limits>
+#include <vector>
+#include "../eos.hpp"
+#include "../particles.hpp"
+
+namespace sphcore::boundary {
+
+struct InflowBuffer {
+  std::int32_t group = 0;  // the visibility group of its particles (one buffer per group)
+  Vec2 origin{0, 0};       // a point of the edge plane between buffer and fluid [m]
+  Vec2 direction{1, 0};    // unit inflow direction, normal to the edge plane
+  Real length = 0;         // buffer depth along `direction` [m]
+};
+
+struct Outlet {
+  bool enabled = false;
+  Vec2 origin{0, 0};     // a point of the outlet plane [m]
+  Vec2 direction{1, 0};  // unit outward normal
+  Real length = 0;       // depth of the outflow buffer [m]
+  Real min_speed = 0;    // least outward speed of an outflow particle [m/s]
+};
+
+struct OpenBoundaryParams {
+  std::vector<InflowBuffer> inflows;
+  Outlet outlet;
+  // Fluid of a duct (group > 0) joins the open cavity (group 0) once x > release_x [m].
+  Real release_x = std::numeric_limits<Real>::infinity();
+  bool active() const { return !inflows.empty() || outlet.enabled || release_x < std::numeric_limits<Real>::infinity(); }
+};
+
+// Mass per unit depth [kg/m] that entered and left the fluid, per phase.
+struct MassCounters {
+  std::vector<Real> in, out;
+};
+
+// Applies the conversions above; returns true when the particle set or a group changed.
+bool update_open_boundaries(Particles& ps, const OpenBoundaryParams& ob, const std::vector<Phase>& phases, Real p_back,
+                            MassCounters& mass);
+
+}  // namespace sphcore::boundary

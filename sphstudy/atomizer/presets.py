@@ -1,0 +1,71 @@
+"""Run presets: resolution, physical time and sampling of an atomizer run.
+
+smoke   a pipeline check: runs in well under 2 minutes on 2 cores (CI).
+demo    the campaign's default: the 13 cases of Table 2 in about an hour on 2 cores.
+quick   20 particles across D_l and 40 ms (a few hundred Hz resolved): hours on a workstation.
+paper   40 particles across D_l and 100 ms: a cluster job (see the README for its cost).
+
+Every field can be overridden from the command line (``sphstudy run --dx ... --t-end ...``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Preset:
+    name: str
+    dx: float  # particle spacing [m]
+    t_end: float  # simulated time [s]
+    sample_rate: float  # probes and LDA line [Hz]
+    frame_rate: float  # liquid-presence images [Hz] (the camera ran at 1200 Hz)
+    snapshot_rate: float = 0.0  # full particle snapshots [Hz]; 0: none
+    checkpoint_interval: float = 600.0  # wall-clock seconds between checkpoints
+    threads: int = 2
+    inflow_turbulence: float = 0.0  # synthetic gas-inflow fluctuation intensity u'/U [-]
+
+    def validate(self) -> None:
+        def check(name, lo, hi=math.inf, lo_open=True):
+            v = getattr(self, name)
+            ok = isinstance(v, (int, float)) and math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi
+            if not ok:
+                left = "(" if lo_open else "["
+                raise ValueError(f"preset {self.name}: {name} = {v!r} is out of range: allowed {left}{lo:g}, {hi:g}]")
+        check("dx", 0.0, 1e-3)
+        check("t_end", 0.0, 10.0)
+        check("sample_rate", 0.0, 1e8)
+        check("frame_rate", 0.0, 1e8)
+        check("snapshot_rate", 0.0, 1e8, lo_open=False)
+        check("checkpoint_interval", 0.0, 1e6)
+        check("threads", 1, 4096, lo_open=False)
+        check("inflow_turbulence", 0.0, 0.5, lo_open=False)
+        if self.frame_rate > self.sample_rate:
+            raise ValueError(f"preset {self.name}: frame_rate = {self.frame_rate:g} Hz must not exceed "
+                             f"sample_rate = {self.sample_rate:g} Hz (frames are taken on the sample clock)")
+        if self.t_end * self.sample_rate < 2:
+            raise ValueError(f"preset {self.name}: t_end x sample_rate = {self.t_end * self.sample_rate:g} "
+                             "gives fewer than 2 samples")
+
+    def replace(self, **changes) -> "Preset":
+        p = dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
+        p.validate()
+        return p
+
+
+PRESETS = {p.name: p for p in (
+    Preset("smoke", dx=0.4e-3, t_end=0.2e-3, sample_rate=100e3, frame_rate=20e3, checkpoint_interval=60.0),
+    Preset("demo", dx=0.3e-3, t_end=3e-3, sample_rate=50e3, frame_rate=5e3, checkpoint_interval=120.0),
+    Preset("quick", dx=0.1e-3, t_end=40e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=900.0,
+           threads=8, inflow_turbulence=0.05),
+    Preset("paper", dx=0.05e-3, t_end=100e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=1800.0,
+           threads=32, inflow_turbulence=0.05),
+)}
+
+
+def preset(name: str) -> Preset:
+    if name not in PRESETS:
+        raise ValueError(f"unknown preset {name!r}: allowed {', '.join(PRESETS)}")
+    return PRESETS[name]

@@ -1,0 +1,273 @@
+"""``sphstudy run``: one Table 2 case from start (or its last checkpoint) to its outputs.
+
+Outputs in the output folder:
+  CASE.nc              probes, LDA line, images, mass balance, metadata (probe schema)
+  CASE.json            the run record: wall time, steps, particles, mass balance, rates
+  CASE.png             the final state (liquid red, gas coloured by speed)
+  CASE_particles.nc    full particle snapshots, when the preset's snapshot_rate > 0
+  CASE.checkpoint.npz  the last checkpoint (kept after the run; --resume continues from it)
+Every file is written to a temporary name and renamed, so a killed run never leaves a torn file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..cases.table import CASES, FLUIDS, NOZZLES
+from ..config import KIND_CODES
+from .inflow_turbulence import InflowTurbulence
+from .presets import Preset
+from .recorder import Recorder
+from .scene import AtomizerScene, build_atomizer_scene, inflow_velocity
+from .snapshot import write_snapshot_png
+
+
+class RunError(ValueError):
+    """Bad input to a run, found before it starts."""
+
+
+def _atomic_write(path: Path, write) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def check_output_dir(out: Path) -> None:
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".sphstudy-write-test"
+        probe.write_text("ok")
+        probe.unlink()
+    except OSError as exc:
+        raise RunError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
+
+
+class AtomizerRun:
+    """One case at one preset, with its recorder, clock and checkpoints."""
+
+    def __init__(self, case: str, preset: Preset, out: Path, progress: bool = True, numerics=None):
+        if case not in CASES:
+            raise RunError(f"unknown case {case!r}: allowed {', '.join(CASES)}")
+        preset.validate()
+        self.case, self.preset, self.out = case, preset, Path(out)
+        self.progress = progress
+        self.built: AtomizerScene = build_atomizer_scene(case, preset.dx, numerics=numerics)
+        c = self.built.case
+        self.is_liquid_case = c.liquid is not None
+        nz = NOZZLES[c.nozzle]
+        self.recorder = Recorder(nz["D_l"], self.built.geometry.lda_line_x, self.built.liquid_phase,
+                                 len(self.built.scene.phases), images=self.is_liquid_case)
+        self.n_samples = int(math.floor(preset.t_end * preset.sample_rate + 1e-9)) + 1
+        self.frame_every = max(1, int(round(preset.sample_rate / preset.frame_rate)))
+        self.snapshot_every = (max(1, int(round(preset.sample_rate / preset.snapshot_rate)))
+                               if preset.snapshot_rate > 0 else 0)
+        self.turbulence = {}
+        if preset.inflow_turbulence > 0:
+            for g, duct in self.built.duct_of_group.items():
+                if duct.phase == "gas" and duct.length > 0:
+                    self.turbulence[g] = InflowTurbulence(g, preset.inflow_turbulence, duct.width,
+                                                          self.built.centre_velocity[g])
+        f_max = max((t.f_max for t in self.turbulence.values()), default=0.0)
+        # Inflow updates at least 8 times per period of the fastest inflow mode.
+        self.substeps = max(1, int(math.ceil(8 * f_max / preset.sample_rate))) if f_max else 1
+        self.snapshots = []
+        self.paths = {k: self.out / f"{case}{suffix}" for k, suffix in (
+            ("nc", ".nc"), ("json", ".json"), ("png", ".png"), ("particles", "_particles.nc"),
+            ("checkpoint", ".checkpoint.npz"), ("partial", ".partial.nc"))}
+
+    # --- identity of a run, to refuse a checkpoint of another one -------------------------
+    def fingerprint(self) -> str:
+        params = {"case": self.case, "preset": dataclasses.asdict(self.preset), "version": __version__,
+                  "numerics": dataclasses.asdict(self.built.scene.numerics)}
+        params["preset"].pop("threads")
+        params["preset"].pop("checkpoint_interval")
+        return hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()[:16]
+
+    def attrs(self) -> dict:
+        c = self.built.case
+        s = self.built.scene
+        return {
+            "title": f"sphstudy atomizer run {c.name}",
+            "case": c.name, "preset": self.preset.name, "nozzle": c.nozzle, "liquid": c.liquid or "none (gas only)",
+            "U_gas_m_s": c.U_gas, "mdot_gas_kg_h": c.mdot_gas_kg_h,
+            "U_liquid_m_s": FLUIDS[c.liquid]["U"] if c.liquid else 0.0,
+            "dx_m": s.dx, "t_end_s": self.preset.t_end, "sample_rate_hz": self.preset.sample_rate,
+            "frame_rate_hz": self.preset.sample_rate / self.frame_every,
+            "p_back_pa": s.p_back, "inflow_turbulence": self.preset.inflow_turbulence,
+            "mode_experiment": c.mode_experiment or "", "mode_paper_simulation": c.mode_paper_simulation or "",
+            "parameters_json": json.dumps({"preset": dataclasses.asdict(self.preset),
+                                           "numerics": dataclasses.asdict(s.numerics),
+                                           "slice_terms": dataclasses.asdict(s.slice_terms)}),
+            "code_version": f"sphstudy {__version__}", "fingerprint": self.fingerprint(),
+            "Conventions": "CF-1.8 (units and long names on every variable)",
+        }
+
+    # --- inflow ---------------------------------------------------------------------------
+    def set_inflow(self, sim, t: float) -> None:
+        if not self.turbulence:
+            return
+        kind, group = sim.kind, sim.group
+        wall_vel, pos = sim.wall_velocity, sim.positions
+        for g, turb in self.turbulence.items():
+            sel = np.flatnonzero((kind == KIND_CODES["inflow"]) & (group == g))
+            if sel.size == 0:
+                continue
+            duct = self.built.duct_of_group[g]
+            _, n = duct.local(pos[sel])
+            base = inflow_velocity(duct, n, self.built.centre_velocity[g])
+            along, across = turb.factors(t, n)
+            u_c = self.built.centre_velocity[g] * duct.velocity_shape(n)
+            wall_vel[sel] = base + np.outer(u_c * along, duct.direction) + np.outer(u_c * across, duct.normal)
+
+    # --- checkpoints ----------------------------------------------------------------------
+    def save_checkpoint(self, sim, next_sample: int) -> None:
+        arrays = {f"sim_{k}": np.asarray(v) for k, v in sim.state().items()}
+        arrays.update(self.recorder.arrays())
+        arrays["next_sample"] = np.array(next_sample)
+        arrays["fingerprint"] = np.array(self.fingerprint())
+        arrays["wall_s_before"] = np.array(self.wall_before + time.perf_counter() - self.t0)
+
+        def write(tmp):
+            with open(tmp, "wb") as f:
+                np.savez(f, **arrays)
+        _atomic_write(self.paths["checkpoint"], write)
+
+    def load_checkpoint(self):
+        from ..simulation import Simulation
+
+        with np.load(self.paths["checkpoint"], allow_pickle=False) as z:
+            if str(z["fingerprint"]) != self.fingerprint():
+                raise RunError(f"--resume: {self.paths['checkpoint']} was written by a run with other parameters "
+                               "(case, preset, resolution or code version); delete it or drop --resume")
+            state = {k[4:]: z[k] for k in z.files if k.startswith("sim_")}
+            self.recorder.load({k: z[k] for k in z.files if k.startswith("rec_")})
+            next_sample = int(z["next_sample"])
+            self.wall_before = float(z["wall_s_before"])
+        return Simulation(self.built.scene, threads=self.preset.threads, state=state), next_sample
+
+    # --- the run --------------------------------------------------------------------------
+    def run(self, resume: bool = False) -> dict:
+        from ..simulation import NumericalBlowUp, Simulation
+
+        check_output_dir(self.out)
+        self.t0 = time.perf_counter()
+        self.wall_before = 0.0
+        if resume and self.paths["checkpoint"].exists():
+            sim, k0 = self.load_checkpoint()
+            print(f"sphstudy run: resuming {self.case} from {self.paths['checkpoint']} at sample {k0} "
+                  f"(t = {sim.time * 1e3:.4g} ms, step {sim.steps})", file=sys.stderr)
+        else:
+            sim, k0 = Simulation(self.built.scene, threads=self.preset.threads), 0
+        self.n_particles_start = sim.n_particles
+        rate = self.preset.sample_rate
+        last_checkpoint = time.perf_counter()
+        bar = None
+        if self.progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=self.n_samples, initial=k0, unit="sample", file=sys.stderr, mininterval=1.0,
+                       desc=f"{self.case} {self.preset.name}", dynamic_ncols=True)
+        steps_mark, wall_mark = sim.steps, time.perf_counter()
+        try:
+            for k in range(k0, self.n_samples):
+                if k > 0:
+                    t_prev = (k - 1) / rate
+                    for j in range(1, self.substeps + 1):
+                        self.set_inflow(sim, sim.time)
+                        sim.advance_to(t_prev + j / (rate * self.substeps))
+                self.recorder.sample(sim, frame=(k % self.frame_every == 0))
+                if self.snapshot_every and k % self.snapshot_every == 0:
+                    self.snapshots.append(self._snapshot(sim))
+                if time.perf_counter() - last_checkpoint > self.preset.checkpoint_interval and k + 1 < self.n_samples:
+                    self.save_checkpoint(sim, k + 1)
+                    last_checkpoint = time.perf_counter()
+                if bar is not None:
+                    now = time.perf_counter()
+                    sps = (sim.steps - steps_mark) / max(now - wall_mark, 1e-9)
+                    bar.set_postfix_str(f"t={sim.time * 1e3:.4g} ms, {sps:.0f} steps/s, n={sim.n_particles}",
+                                        refresh=False)
+                    bar.update(1)
+        except NumericalBlowUp as exc:
+            if bar is not None:
+                bar.close()
+            self._write_dataset(self.paths["partial"], status=f"numerical blow-up: {exc}")
+            raise
+        if bar is not None:
+            bar.close()
+        wall = self.wall_before + time.perf_counter() - self.t0
+        self.save_checkpoint(sim, self.n_samples)
+        record = self._record(sim, wall)
+        self._write_dataset(self.paths["nc"], status="complete", extra={"wall_time_s": wall, "steps": sim.steps,
+                                                                        "n_particles": sim.n_particles})
+        if self.snapshots:
+            self._write_snapshots()
+        self._write_png(sim)
+        _atomic_write(self.paths["json"], lambda tmp: tmp.write_text(json.dumps(record, indent=1) + "\n"))
+        return record
+
+    def _record(self, sim, wall: float) -> dict:
+        balance = self.recorder.mass_balance()
+        times = np.array(self.recorder.data["time"])
+        inflow = np.array(self.recorder.data["mass_in"])
+        span = times[-1] - times[0]
+        rates = ((inflow[-1] - inflow[0]) / span).tolist() if span > 0 else None
+        return {"case": self.case, "preset": self.preset.name, "dx_m": self.built.dx, "t_end_s": sim.time,
+                "wall_s": wall, "steps": sim.steps, "threads": sim.threads,
+                "particles_start": self.n_particles_start, "particles_end": sim.n_particles,
+                "particle_steps_per_s": sim.steps * 0.5 * (self.n_particles_start + sim.n_particles) / max(wall, 1e-9),
+                "samples": len(times), "frames": len(self.recorder.data["frame_time"]),
+                "mass_balance": balance, "inflow_rate_kg_per_m_s": rates,
+                "phases": [p.name for p in self.built.scene.phases], "fingerprint": self.fingerprint()}
+
+    def _write_dataset(self, path: Path, status: str, extra: dict | None = None) -> None:
+        if len(self.recorder.data["time"]) < 1:
+            return
+        attrs = self.attrs()
+        attrs["status"] = status
+        attrs.update(extra or {})
+        ds = self.recorder.dataset(attrs, [p.name for p in self.built.scene.phases])
+        _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, format="NETCDF4"))
+
+    def _snapshot(self, sim) -> dict:
+        return {"time": sim.time, "pos": np.array(sim.positions), "vel": np.array(sim.velocities),
+                "p": np.array(sim.pressure), "rho": np.array(sim.density), "phase": np.array(sim.phase),
+                "kind": np.array(sim.kind)}
+
+    def _write_snapshots(self) -> None:
+        import xarray as xr
+
+        counts = np.array([len(s["pos"]) for s in self.snapshots])
+        cat = {k: np.concatenate([s[k] for s in self.snapshots]) for k in ("pos", "vel", "p", "rho", "phase", "kind")}
+        ds = xr.Dataset(
+            {"x": ("record", cat["pos"][:, 0], {"units": "m", "long_name": "particle x"}),
+             "y": ("record", cat["pos"][:, 1], {"units": "m", "long_name": "particle y"}),
+             "u": ("record", cat["vel"][:, 0], {"units": "m/s", "long_name": "particle axial velocity"}),
+             "v": ("record", cat["vel"][:, 1], {"units": "m/s", "long_name": "particle radial velocity"}),
+             "p": ("record", cat["p"], {"units": "Pa", "long_name": "particle pressure"}),
+             "rho": ("record", cat["rho"], {"units": "kg/m^3", "long_name": "particle density"}),
+             "phase": ("record", cat["phase"].astype(np.int8), {"units": "1", "long_name": "phase index"}),
+             "kind": ("record", cat["kind"].astype(np.int8), {"units": "1", "long_name": "kind (0 fluid, 1 wall, "
+                                                                          "2 slip wall, 3 inflow, 4 outflow)"}),
+             "count": ("snapshot", counts, {"units": "1", "long_name": "particles in the snapshot (records "
+                                                                       "are consecutive)"})},
+            coords={"snapshot_time": ("snapshot", np.array([s["time"] for s in self.snapshots]),
+                                      {"units": "s", "long_name": "simulated time"})},
+            attrs=self.attrs())
+        _atomic_write(self.paths["particles"], lambda tmp: ds.to_netcdf(tmp, format="NETCDF4"))
+
+    def _write_png(self, sim) -> None:
+        c = self.built.case
+        write_snapshot_png(self.paths["png"], sim.positions, sim.velocities, sim.phase, sim.kind,
+                           f"{c.name} ({self.preset.name}): t = {sim.time * 1e3:.3g} ms, dx = {sim.scene.dx * 1e3:.3g} mm",
+                           sim.scene.dx, self.built.liquid_phase, xlim=(-4.0, 20.0), ylim=(-7.0, 7.0),
+                           speed_max=1.3 * c.U_gas)

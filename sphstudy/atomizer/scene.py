@@ -1,0 +1,249 @@
+"""The particle scene of a Table 2 case: ducts, entrainment slits, cavity, walls and buffers.
+
+Each duct is filled on its own lattice, aligned with its walls, in its own visibility group
+(``Scene.group``): the liquid and gas never interact through the 0.1 mm separator of the
+parallel nozzle, which is thinner than one kernel support at every affordable resolution.
+A duct's wall layers belong to the duct and are seen by its fluid only; the cavity (group 0)
+has its own walls (the nozzle face and the slip side walls). Where a separator is thinner
+than dx, the cavity sees no wall at its tip, only the ducts' fluid on either side: the
+separator is below the resolution there, and it still separates the ducts inside the nozzle.
+Duct fluid joins the cavity's group when it leaves the nozzle (x > 0).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..cases.fluids import gas_phase, liquid_phase
+from ..cases.table import FLUIDS, NOZZLES, Case, case as table_case
+from ..config import KIND_CODES, InflowSpec, Numerics, OpenBoundaries, OutletSpec, Scene, SliceTerms
+from .nozzle import HOOP_LENGTH_DIAMETERS, Duct, NozzleGeometry, nozzle_geometry
+
+#: p_back / (rho_g U_g^2): the background pressure keeps the gas pressure positive where the
+#: jet's dynamic pressure lowers it (tensile instability), and no larger, because p_back times
+#: the kernel's zeroth-order error is a spurious force on the light gas.
+P_BACK_OVER_DYNAMIC = 1.0
+#: The paper's numerics, with its plain pressure sum across the interface (Eq. 7): in this
+#: scene the density-weighted (Hu & Adams) pair pressure, the default of the validation cases,
+#: grows the gas beside the liquid at the nozzle lip from rest to 80 m/s in 0.1 ms (smoke
+#: resolution, gas at rest: measured), while the plain sum keeps it below 1.2 m/s.
+ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
+#: Least outward speed of outflow particles, as a fraction of the entrainment velocity.
+OUTLET_MIN_SPEED_RATIO = 0.1
+#: Length of the liquid jet already out of the nozzle at t = 0, in D_l: it spares the start-up
+#: time the 0.7 m/s liquid needs to leave the nozzle (beyond the paper, which does not say).
+INITIAL_JET_DIAMETERS = 2.0
+
+
+@dataclass
+class AtomizerScene:
+    """A built case: the Scene plus what the run needs to drive and sample it."""
+
+    case: Case
+    scene: Scene
+    geometry: NozzleGeometry
+    liquid_phase: int  # index of the liquid phase, -1 for a gas-only case
+    duct_of_group: dict = field(default_factory=dict)  # group -> Duct (inlets, slits included)
+    centre_velocity: dict = field(default_factory=dict)  # group -> profile centre value [m/s]
+    min_resolution_note: str = ""
+
+    @property
+    def dx(self) -> float:
+        return self.scene.dx
+
+
+def max_dx(nozzle: str) -> float:
+    """The coarsest dx that represents the nozzle: 4 particles across D_l and 3 across the gas
+    slot (its width across the flow) [m]."""
+    nz = NOZZLES[nozzle]
+    slot = nz["H_g"] * math.cos(math.radians(nz["angle_deg"]))
+    return min(nz["D_l"] / 4, slot / 3)
+
+
+def inflow_velocity(duct: Duct, n: np.ndarray, centre: float) -> np.ndarray:
+    """(m, 2) prescribed velocity at local coordinate n across the duct."""
+    return np.outer(centre * duct.velocity_shape(n), duct.direction)
+
+
+def _global_lattice(lo: np.ndarray, hi: np.ndarray, dx: float) -> np.ndarray:
+    """Points ((i + 1/2) dx, (j + 1/2) dx) in the box [lo, hi]: one lattice for every region, so
+    that ducts, slits and cavity meet without a seam (a seam leaves sum_b V_b grad W != 0,
+    which p_back turns into a force on the light gas)."""
+    i = np.arange(int(np.floor(lo[0] / dx)) - 1, int(np.ceil(hi[0] / dx)) + 1)
+    j = np.arange(int(np.floor(lo[1] / dx)) - 1, int(np.ceil(hi[1] / dx)) + 1)
+    X, Y = np.meshgrid((i + 0.5) * dx, (j + 0.5) * dx, indexing="ij")
+    pts = np.column_stack([X.ravel(), Y.ravel()])
+    keep = np.all((pts >= lo) & (pts <= hi), axis=1)
+    return pts[keep]
+
+
+def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float) -> dict:
+    """A duct on the global lattice: fluid, the inflow buffer upstream of x = x_stop - length
+    (its inlet section runs along x), and the wall layers (points outside the duct within one
+    support of its particles)."""
+    x0 = duct.x_stop - duct.length - buffer_len
+    # The inlet section runs along x from the face's x = 0, so s = x there.
+    corners = [duct.to_global(np.array([x0, x0, duct.x_stop, duct.x_stop]), np.array([0.0, duct.width, 0.0, duct.width]))]
+    if duct.exit_section is not None:
+        e = duct.exit_section
+        corners.append(e.to_global(np.array([-e.length, 0.0, 0.0, -e.length]), np.array([0.0, 0.0, e.width, e.width])))
+    corners = np.concatenate(corners)
+    lo = corners.min(axis=0) - 2 * support
+    hi = corners.max(axis=0) + 2 * support
+    hi[0] = min(hi[0], 0.0)
+    pts = _global_lattice(lo, hi, dx)
+    upstream = pts[:, 0] >= x0
+    # Points on a wall line are left to the wall on both sides, so that the duct is
+    # mirror-symmetric whatever dx.
+    band = duct.contains(pts, eps=1e-9 * dx) & upstream
+    members = pts[band]
+    rest = ~band & (pts[:, 0] < 0) & upstream
+    near = np.zeros(len(pts), dtype=bool)
+    if rest.any():
+        near[rest] = cKDTree(members).query(pts[rest], k=1, distance_upper_bound=support)[0] < support
+    buffer = band & (pts[:, 0] < x0 + buffer_len)
+    kind = np.full(len(pts), -1)
+    kind[band] = KIND_CODES["fluid"]
+    kind[buffer] = KIND_CODES["inflow"]
+    kind[near] = KIND_CODES["wall"]
+    keep = kind >= 0
+    return {"pos": pts[keep], "kind": kind[keep], "inside": band[keep], "edge_x": x0 + buffer_len}
+
+
+def duct_velocity(duct: Duct, points: np.ndarray, centre: float) -> np.ndarray:
+    """(m, 2) developed-flow velocity at points of a duct (each section its own profile; the
+    exit section's centre velocity scaled by the flow-rate ratio of the sections)."""
+    out = np.zeros((len(points), 2))
+    for section, mask in duct.section_of(points):
+        _, n = section.local(points[mask])
+        scale = section.bulk_velocity / duct.bulk_velocity
+        out[mask] = inflow_velocity(section, n, centre * scale)
+    return out
+
+
+def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
+                         initial_jet_diameters: float = INITIAL_JET_DIAMETERS) -> AtomizerScene:
+    """The scene of Table 2 case ``name`` at particle spacing ``dx`` [m]."""
+    c = table_case(name)
+    limit = max_dx(c.nozzle)
+    if not (isinstance(dx, (int, float)) and math.isfinite(dx) and 0 < dx <= limit):
+        raise ValueError(f"dx = {dx!r} m is out of range for the {c.nozzle} nozzle: allowed (0, {limit:g}] m "
+                         "(4 particles across D_l and 3 across the gas slot)")
+    numerics = numerics or ATOMIZER_NUMERICS
+    support = numerics.support_over_dx * dx
+    layers = int(math.ceil(numerics.support_over_dx))
+    buffer_len = (layers + 1) * dx
+    liq = FLUIDS[c.liquid] if c.liquid else None
+    geo = nozzle_geometry(c.nozzle, c.U_gas, liq["U"] if liq else None)
+    gas = gas_phase()
+    phases = (gas,) if liq is None else (gas, liquid_phase(liq, c.liquid))
+    phase_index = {"gas": 0, "liquid": 1}
+
+    pos, vel, wall_vel, phase, kind, group = [], [], [], [], [], []
+
+    def add(p, v, ph, kd, g, wv=None):
+        m = len(p)
+        pos.append(p)
+        vel.append(v)
+        wall_vel.append(np.zeros((m, 2)) if wv is None else wv)
+        phase.append(np.full(m, ph))
+        kind.append(np.asarray(kd) if np.ndim(kd) else np.full(m, kd))
+        group.append(np.full(m, g))
+
+    inflows, duct_of_group, centre = [], {}, {}
+    for duct in geo.ducts:
+        d = _duct_particles(duct, dx, support, buffer_len)
+        fluid = d["kind"] == KIND_CODES["fluid"]
+        inlet = fluid & (d["pos"][:, 0] < duct.x_stop)
+        if duct.profile == "parabolic":
+            # The centre plane of a laminar pipe flow: u = 2 U (1 - r^2 / R^2).
+            u_c = 2.0 * duct.bulk_velocity
+        else:
+            # Scaled so that the lattice carries the bulk flow rate U width exactly: the flux
+            # through a cross-section of the inlet section is dx^2 sum_i u_i / its length.
+            _, n_in = duct.local(d["pos"][inlet])
+            length_in = duct.x_stop - (d["edge_x"])
+            u_c = duct.bulk_velocity * duct.width * length_in / (dx**2 * duct.velocity_shape(n_in).sum())
+        centre[duct.group] = u_c
+        duct_of_group[duct.group] = duct
+        v = duct_velocity(duct, d["pos"], u_c) * d["inside"][:, None]
+        ph = phase_index[duct.phase]
+        is_buffer = d["kind"] == KIND_CODES["inflow"]
+        add(d["pos"], v, ph, d["kind"], duct.group, np.where(is_buffer[:, None], v, 0.0))
+        inflows.append(InflowSpec(duct.group, (d["edge_x"], duct.origin[1]), duct.direction, buffer_len))
+    for slit in geo.slits:
+        box_lo = np.array([-buffer_len, slit.origin[1]])
+        box_hi = np.array([0.0, slit.origin[1] + slit.width])
+        p = _global_lattice(box_lo, box_hi, dx)
+        p = p[(p[:, 1] > box_lo[1] + 1e-9 * dx) & (p[:, 1] < box_hi[1] - 1e-9 * dx)]
+        v = np.tile([slit.bulk_velocity, 0.0], (len(p), 1))
+        add(p, v, 0, KIND_CODES["inflow"], slit.group, v)
+        centre[slit.group] = slit.bulk_velocity
+        duct_of_group[slit.group] = slit
+        inflows.append(InflowSpec(slit.group, tuple(slit.origin), (1.0, 0.0), buffer_len))
+
+    # Cavity (group 0): gas at rest, the first jet length of liquid, the outflow buffer.
+    x_out = geo.cavity_length
+    x_end = x_out + buffer_len
+    y_max = float(geo.cavity_half_height(x_end)) + (layers + 1) * dx
+    xs = (np.arange(-layers, int(math.ceil(x_end / dx)) + layers) + 0.5) * dx
+    n_y = int(math.ceil(y_max / dx))
+    ys = (np.arange(-n_y, n_y) + 0.5) * dx
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    lat = np.column_stack([X.ravel(), Y.ravel()])
+    half = geo.cavity_half_height(lat[:, 0])
+    in_cavity = (lat[:, 0] > 0) & (lat[:, 0] < x_end) & (np.abs(lat[:, 1]) < half)
+    cav = lat[in_cavity]
+    cav_kind = np.where(cav[:, 0] < x_out, KIND_CODES["fluid"], KIND_CODES["outflow"])
+    u_e = geo.slits[0].bulk_velocity
+    min_speed = OUTLET_MIN_SPEED_RATIO * u_e
+    cav_wall_vel = np.where((cav_kind == KIND_CODES["outflow"])[:, None], [min_speed, 0.0], 0.0)
+    cav_phase = np.zeros(len(cav), dtype=int)
+    cav_vel = cav_wall_vel.copy()
+    if liq is not None:
+        r_l = NOZZLES[c.nozzle]["D_l"] / 2
+        jet = (cav[:, 0] < initial_jet_diameters * 2 * r_l) & (np.abs(cav[:, 1]) < r_l)
+        cav_phase[jet] = 1
+        cav_vel[jet] = [liq["U"], 0.0]
+    pos.append(cav)
+    vel.append(cav_vel)
+    wall_vel.append(cav_wall_vel)
+    phase.append(cav_phase)
+    kind.append(cav_kind)
+    group.append(np.zeros(len(cav), dtype=int))
+
+    # Cavity walls: lattice points outside the cavity and outside the fluid of every duct and
+    # slit (points on a duct's wall line are cavity walls: the tip of a separator thinner than
+    # dx is one wall row for the cavity), within one support of the cavity's particles.
+    cand = lat[~in_cavity & (lat[:, 0] < x_end + layers * dx)]
+    blocked = np.zeros(len(cand), dtype=bool)
+    for duct in geo.ducts + geo.slits:
+        blocked |= duct.contains(cand, eps=1e-9 * dx)
+    cand = cand[~blocked]
+    near = cKDTree(cav).query(cand, k=1, distance_upper_bound=support)[0] < support
+    walls = cand[near]
+    side = np.abs(walls[:, 1]) >= geo.cavity_half_height(walls[:, 0]) - 1e-12
+    add(walls, np.zeros((len(walls), 2)), 0, np.where(side, KIND_CODES["slip_wall"], KIND_CODES["wall"]), 0)
+
+    positions = np.concatenate(pos)
+    lo = positions.min(axis=0) - 2 * support
+    hi = positions.max(axis=0) + 2 * support
+    hi[0] += 2 * support  # room for outflow particles between removals
+    rho_g = gas.rho0
+    p_back = P_BACK_OVER_DYNAMIC * rho_g * c.U_gas**2
+    nz = NOZZLES[c.nozzle]
+    slice_terms = SliceTerms(hoop="paper" if liq is not None else "off", cylindrical_viscosity=True,
+                             axis_y=0.0, x_origin=0.0, hoop_length=HOOP_LENGTH_DIAMETERS * nz["D_l"])
+    scene = Scene(
+        name=c.name, dx=dx, domain_lo=tuple(lo), domain_hi=tuple(hi), phases=phases,
+        positions=positions, velocities=np.concatenate(vel), phase=np.concatenate(phase).astype(np.int32),
+        kind=np.concatenate(kind).astype(np.int32), wall_velocity=np.concatenate(wall_vel),
+        p_back=p_back, numerics=numerics, slice_terms=slice_terms,
+        group=np.concatenate(group).astype(np.int32),
+        open_boundaries=OpenBoundaries(tuple(inflows), OutletSpec((x_out, 0.0), (1.0, 0.0), buffer_len, min_speed),
+                                       release_x=0.0))
+    return AtomizerScene(c, scene, geo, 1 if liq is not None else -1, duct_of_group, centre)
