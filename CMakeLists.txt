@@ -23,3 +23,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_subdirectory(cpp)
+
+# The campaign's snakemake workflow ships inside the package, so that `sphstudy campaign` works
+# from a plain (non-editable) install too; a checkout's ./workflow is preferred when present.
+install(DIRECTORY workflow/ DESTINATION sphstudy/workflow)

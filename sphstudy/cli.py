@@ -66,7 +66,26 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from .bench import run_bench
+    from .bench import run_atomizer_bench, run_bench
+
+    if args.cases:
+        from .cases.table import CASES
+
+        names = tuple(c for c in args.cases.split(",") if c)
+        bad = [c for c in names if c not in CASES]
+        if bad or not names:
+            print(f"sphstudy bench: error: --cases: unknown {', '.join(bad) or '(none given)'}; allowed: "
+                  f"{', '.join(CASES)}", file=sys.stderr)
+            return 2
+        record = run_atomizer_bench(names, dx=args.dx, steps=args.steps, repeats=args.repeats, threads=args.threads)
+        if args.json:
+            print(json.dumps(record, default=_json_default))
+        else:
+            for c, r in record["cases"].items():
+                print(f"{c:<6} {r['particles']:>8d} particles  {r['particle_steps_per_s'] / 1e6:6.3f} M particle-steps/s "
+                      f"(median of {args.repeats}, {record['threads']} threads, dx = {args.dx:g} m)")
+            print(f"peak RSS {record['peak_rss_mib']:.0f} MiB")
+        return 0
 
     record = run_bench(n=args.n, steps=args.steps, repeats=args.repeats, threads=args.threads, kernel=args.kernel)
     if not args.json:
@@ -213,6 +232,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--repeats", type=_positive_int, default=5, help="repeats; the median is reported (default 5)")
     b.add_argument("--threads", type=_positive_int, help="OpenMP threads (default: all cores)")
     b.add_argument("--kernel", choices=KERNELS, default="quintic")
+    b.add_argument("--cases", help="atomizer scenes instead, e.g. PG6,PL6 (timed in turn)")
+    b.add_argument("--dx", type=_positive_float, default=0.3e-3, help="particle spacing of --cases [m] (default 3e-4)")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=_cmd_bench)
 
@@ -255,6 +276,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.add_argument("--json", action="store_true", help="print the run record as one JSON object")
     r.set_defaults(func=_cmd_run)
+
+    from .campaign import add_parser as add_campaign_parser
+
+    add_campaign_parser(sub)
 
     sub.add_parser("analyze", help="analyse a probe file (see `sphstudy analyze --help`)", add_help=False)
     return parser

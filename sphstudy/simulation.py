@@ -51,6 +51,7 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
         p.outlet = _core.Outlet(tuple(map(float, o.origin)), tuple(map(float, o.direction)), float(o.length),
                                 float(o.min_speed))
     p.release_x = float(ob.release_x)
+    p.remove_escaped = ob.outlet is not None
     return p
 
 
@@ -137,7 +138,8 @@ class Simulation:
         out = {name: np.array(getattr(s, name)) for name in self._STATE_FIELDS}
         out.update(time=s.time, steps=s.steps, list_builds=s.list_builds, last_reorder_step=s.last_reorder_step,
                    travel_since_build=s.travel_since_build, positions_at_build=s.positions_at_build,
-                   mass_in=np.array(s.mass_in), mass_out=np.array(s.mass_out), next_id=s.next_id)
+                   mass_in=np.array(s.mass_in), mass_out=np.array(s.mass_out), mass_lost=np.array(s.mass_lost),
+                   next_id=s.next_id)
         return out
 
     def _restore(self, state: dict) -> None:
@@ -152,7 +154,8 @@ class Simulation:
         s.restore(float(state["time"]), int(state["steps"]), int(state["list_builds"]),
                   int(state["last_reorder_step"]), float(state["travel_since_build"]),
                   np.ascontiguousarray(state["positions_at_build"], dtype=np.float64),
-                  [float(v) for v in state["mass_in"]], [float(v) for v in state["mass_out"]], int(state["next_id"]))
+                  [float(v) for v in state["mass_in"]], [float(v) for v in state["mass_out"]],
+                  [float(v) for v in state["mass_lost"]], int(state["next_id"]))
 
     # --- sampling and bookkeeping ---------------------------------------------------------
     def sample(self, points: np.ndarray, liquid_phase: int = -1) -> np.ndarray:
@@ -170,6 +173,13 @@ class Simulation:
     def mass_out(self) -> np.ndarray:
         """Mass per unit depth that left through the outlet, per phase [kg/m]."""
         return np.array(self._solver.mass_out)
+
+    @property
+    def mass_lost(self) -> np.ndarray:
+        """Mass per unit depth of fluid that broke through a wall and left the domain, removed
+        (scenes with an outlet only; elsewhere that stops the run), per phase [kg/m]."""
+        m = np.array(self._solver.mass_lost)
+        return m if m.size else np.zeros(len(self.scene.phases))
 
     def fluid_mass_by_phase(self) -> np.ndarray:
         """Fluid mass per unit depth now, per phase [kg/m]."""

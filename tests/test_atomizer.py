@@ -129,7 +129,9 @@ def test_run_outputs(short_runs, name):
         assert ds.sizes["probe"] == 8 and "image" in ds
         # Mass balance closes: inside(t) - inside(0) = in - out, per phase, to round-off.
         m, i, o = ds["mass_inside"].values, ds["mass_in"].values, ds["mass_out"].values
-        residual = np.abs(m - m[0] - (i - i[0]) + (o - o[0])) / m[0]
+        lost = ds["mass_lost"].values
+        residual = np.abs(m - m[0] - (i - i[0]) + (o - o[0]) + (lost - lost[0])) / m[0]
+        assert lost[-1].sum() == 0.0  # no particle broke through a wall in this short run
         assert residual.max() < 1e-12
         assert i[-1, 0] - i[0, 0] > 0  # gas entered (the 0.7 m/s liquid needs 0.6 ms per column)
     probes = load_probes(out / f"{name}.nc")  # the analysis schema accepts the file
@@ -164,12 +166,17 @@ def test_resume_equals_uninterrupted(tmp_path, short_runs):
         np.testing.assert_array_equal(a["time"].values, b["time"].values)
 
 
-def test_resume_refuses_another_runs_checkpoint(tmp_path, short_runs):
+def test_resume_sets_another_runs_checkpoint_aside(tmp_path, short_runs):
+    # The campaign always passes --resume; a checkpoint of other parameters (here a shorter
+    # run) must not be continued: it is moved aside and the run starts from t = 0.
     out, _ = short_runs
     (tmp_path / "PL6.checkpoint.npz").write_bytes((out / "PL6.checkpoint.npz").read_bytes())
-    r = _cli("run", "PL6", "--preset", "smoke", "--t-end", str(2 * SHORT), "--out", str(tmp_path), "--resume",
-             check=False)
-    assert r.returncode == 2 and "other parameters" in r.stderr
+    r = _cli("run", "PL6", "--preset", "smoke", "--t-end", str(0.5 * SHORT), "--out", str(tmp_path), "--resume",
+             "--no-progress")
+    assert "written with other parameters" in r.stderr
+    assert (tmp_path / "PL6.stale-checkpoint.npz").is_file()
+    with xr.open_dataset(tmp_path / "PL6.nc") as ds:
+        assert float(ds["time"][0]) == 0.0 and ds.sizes["time"] == int(round(0.5 * SHORT * 1e5)) + 1
 
 
 @pytest.mark.parametrize("args, message", [

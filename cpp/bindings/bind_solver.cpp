@@ -146,7 +146,9 @@ void bind_solver(py::module_& m) {
       .def_property("outlet", [](const SolverParams& p) { return p.open_boundaries.outlet; },
                     [](SolverParams& p, boundary::Outlet o) { p.open_boundaries.outlet = o; })
       .def_property("release_x", [](const SolverParams& p) { return p.open_boundaries.release_x; },
-                    [](SolverParams& p, double x) { p.open_boundaries.release_x = x; });
+                    [](SolverParams& p, double x) { p.open_boundaries.release_x = x; })
+      .def_property("remove_escaped", [](const SolverParams& p) { return p.open_boundaries.remove_escaped; },
+                    [](SolverParams& p, bool v) { p.open_boundaries.remove_escaped = v; });
 
   py::class_<Solver> solver(m, "Solver");
   solver
@@ -258,6 +260,7 @@ void bind_solver(py::module_& m) {
            "(m, 4) Shepard-interpolated weight, liquid fraction, u, v at (m, 2) points (a new array).")
       .def_property_readonly("mass_in", &Solver::mass_in, "Mass that entered per phase [kg/m].")
       .def_property_readonly("mass_out", &Solver::mass_out, "Mass that left per phase [kg/m].")
+      .def_property_readonly("mass_lost", &Solver::mass_lost, "Mass of fluid that escaped the domain per phase [kg/m].")
       .def("fluid_mass_by_phase", &Solver::fluid_mass_by_phase, "Fluid mass per phase [kg/m].")
       .def_property_readonly("positions_at_build", [](const Solver& s) {
         const auto& v = s.positions_at_build();
@@ -267,14 +270,15 @@ void bind_solver(py::module_& m) {
       .def_property_readonly("last_reorder_step", &Solver::last_reorder_step)
       .def_property_readonly("next_id", [](const Solver& s) { return s.particles().next_id(); })
       .def("restore", [](Solver& s, double time, long steps, long list_builds, long last_reorder_step, double travel,
-                         DArr pos_at_build, std::vector<Real> mass_in, std::vector<Real> mass_out, std::int32_t next_id) {
+                         DArr pos_at_build, std::vector<Real> mass_in, std::vector<Real> mass_out,
+                         std::vector<Real> mass_lost, std::int32_t next_id) {
              require_shape(pos_at_build, s.particles().size(), 2, "positions_at_build");
              std::vector<Real> pb(pos_at_build.data(), pos_at_build.data() + pos_at_build.size());
              py::gil_scoped_release release;
-             s.restore(time, steps, list_builds, last_reorder_step, travel, pb, mass_in, mass_out, next_id);
+             s.restore(time, steps, list_builds, last_reorder_step, travel, pb, mass_in, mass_out, mass_lost, next_id);
            }, py::arg("time"), py::arg("steps"), py::arg("list_builds"), py::arg("last_reorder_step"),
            py::arg("travel_since_build"), py::arg("positions_at_build").noconvert(), py::arg("mass_in"),
-           py::arg("mass_out"), py::arg("next_id"),
+           py::arg("mass_out"), py::arg("mass_lost"), py::arg("next_id"),
            "Resumes from a checkpoint: call after loading every particle field.")
       .def_property_readonly("list_stale", [](const Solver& s) { return !std::isfinite(s.travel_since_build()); });
 

@@ -21,6 +21,7 @@ bool update_open_boundaries(Particles& ps, const OpenBoundaryParams& ob, const s
                             MassCounters& mass) {
   mass.in.resize(phases.size(), 0.0);
   mass.out.resize(phases.size(), 0.0);
+  mass.lost.resize(phases.size(), 0.0);
   std::int32_t max_group = 0;
   for (const auto& b : ob.inflows) max_group = std::max(max_group, b.group);
   std::vector<int> buffer_of(max_group + 1, -1);
@@ -57,12 +58,10 @@ bool update_open_boundaries(Particles& ps, const OpenBoundaryParams& ob, const s
       if (out.enabled && along(ps, i, out.origin, out.direction) > 0) {
         ps.kind[i] = outflow;
         mass.out[ps.phase[i]] += ps.mass[i];
-        Real ux = ps.vel[2 * i], uy = ps.vel[2 * i + 1];
-        const Real un = ux * out.direction.x() + uy * out.direction.y();
-        if (un < out.min_speed) {
-          ux += (out.min_speed - un) * out.direction.x();
-          uy += (out.min_speed - un) * out.direction.y();
-        }
+        // Frozen at its outward component only: a tangential one would carry the particle
+        // through the side walls while it crosses the buffer.
+        const Real un = std::max(out.min_speed, ps.vel[2 * i] * out.direction.x() + ps.vel[2 * i + 1] * out.direction.y());
+        const Real ux = un * out.direction.x(), uy = un * out.direction.y();
         ps.vel[2 * i] = ps.wall_vel[2 * i] = ux;
         ps.vel[2 * i + 1] = ps.wall_vel[2 * i + 1] = uy;
         ps.p[i] = p_back;

@@ -324,6 +324,25 @@ void Solver::check_in_domain() {
     if (!dom.contains(ps_.pos[2 * i], ps_.pos[2 * i + 1]) || !std::isfinite(ps_.pos[2 * i]) ||
         !std::isfinite(ps_.pos[2 * i + 1]))
       bad = std::min(bad, i);
+  if (bad < n && params_.open_boundaries.remove_escaped) {
+    // Remove every fluid or buffer particle outside the domain (walls never move out).
+    std::vector<std::uint8_t> flag(n, 0);
+    bool walls_out = false;
+    for (Index i = bad; i < n; ++i) {
+      if (dom.contains(ps_.pos[2 * i], ps_.pos[2 * i + 1]) && std::isfinite(ps_.pos[2 * i]) &&
+          std::isfinite(ps_.pos[2 * i + 1]))
+        continue;
+      if (!is_fluid_like(ps_.kind[i])) { walls_out = true; bad = i; break; }
+      flag[i] = 1;
+      mass_.lost.resize(phases_.size(), 0.0);
+      if (ps_.is_fluid(i)) mass_.lost[ps_.phase[i]] += ps_.mass[i];
+    }
+    if (!walls_out) {
+      ps_.remove_flagged(flag);
+      travel_since_build_ = std::numeric_limits<Real>::infinity();
+      return;
+    }
+  }
   if (bad < n) {
     std::ostringstream os;
     os << "step " << steps_ << ", t = " << time_ << " s: " << kind_name(ps_.kind[bad]) << " particle " << bad
@@ -398,7 +417,7 @@ std::vector<Real> Solver::fluid_mass_by_phase() const {
 
 void Solver::restore(Real time, long steps, long list_builds, long last_reorder_step, Real travel_since_build,
                      const std::vector<Real>& positions_at_build, const std::vector<Real>& mass_in,
-                     const std::vector<Real>& mass_out, std::int32_t next_id) {
+                     const std::vector<Real>& mass_out, const std::vector<Real>& mass_lost, std::int32_t next_id) {
   if (positions_at_build.size() != ps_.pos.size())
     throw std::invalid_argument("positions_at_build must have one (x, y) pair per particle");
   if (mass_in.size() > phases_.size() || mass_out.size() > phases_.size())
@@ -409,8 +428,10 @@ void Solver::restore(Real time, long steps, long list_builds, long last_reorder_
   last_reorder_step_ = last_reorder_step;
   mass_.in = mass_in;
   mass_.out = mass_out;
+  mass_.lost = mass_lost;
   mass_.in.resize(phases_.size(), 0.0);
   mass_.out.resize(phases_.size(), 0.0);
+  mass_.lost.resize(phases_.size(), 0.0);
   ps_.set_next_id(next_id);
   // The list and grid exactly as they were built: from the positions of the last build, in the
   // current particle order (no open-boundary update, no reordering).

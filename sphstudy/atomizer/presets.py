@@ -57,7 +57,7 @@ class Preset:
 
 PRESETS = {p.name: p for p in (
     Preset("smoke", dx=0.4e-3, t_end=0.2e-3, sample_rate=100e3, frame_rate=20e3, checkpoint_interval=60.0),
-    Preset("demo", dx=0.3e-3, t_end=3e-3, sample_rate=50e3, frame_rate=5e3, checkpoint_interval=120.0),
+    Preset("demo", dx=0.3e-3, t_end=1e-3, sample_rate=50e3, frame_rate=5e3, checkpoint_interval=120.0),
     Preset("quick", dx=0.1e-3, t_end=40e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=900.0,
            threads=8, inflow_turbulence=0.05),
     Preset("paper", dx=0.05e-3, t_end=100e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=1800.0,

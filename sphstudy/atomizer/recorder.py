@@ -51,7 +51,7 @@ class Recorder:
         self.pixels = np.column_stack([X.ravel(), Y.ravel()])
         self.n_phases = n_phases
         self.data = {k: [] for k in ("time", "liquid", "u", "v", "line_weight", "frame_time", "image",
-                                     "mass_inside", "mass_in", "mass_out", "steps", "n_particles")}
+                                     "mass_inside", "mass_in", "mass_out", "mass_lost", "steps", "n_particles")}
 
     def sample(self, sim, frame: bool) -> None:
         d = self.data
@@ -64,6 +64,7 @@ class Recorder:
         d["mass_inside"].append(sim.fluid_mass_by_phase())
         d["mass_in"].append(sim.mass_in)
         d["mass_out"].append(sim.mass_out)
+        d["mass_lost"].append(sim.mass_lost)
         d["steps"].append(sim.steps)
         d["n_particles"].append(sim.n_particles)
         if frame and self.images:
@@ -87,12 +88,14 @@ class Recorder:
     def mass_balance(self) -> dict:
         d = self.data
         m = np.array(d["mass_inside"])
-        inflow, outflow = np.array(d["mass_in"]), np.array(d["mass_out"])
-        residual = m - m[0] - (inflow - inflow[0]) + (outflow - outflow[0])
+        inflow, outflow, lost = np.array(d["mass_in"]), np.array(d["mass_out"]), np.array(d["mass_lost"])
+        residual = m - m[0] - (inflow - inflow[0]) + (outflow - outflow[0]) + (lost - lost[0])
         scale = np.maximum(m[0], 1e-300)
         return {"relative_residual_max": float(np.max(np.abs(residual) / scale)),
                 "mass_in_kg_per_m": (inflow[-1] - inflow[0]).tolist(),
                 "mass_out_kg_per_m": (outflow[-1] - outflow[0]).tolist(),
+                "mass_lost_kg_per_m": (lost[-1] - lost[0]).tolist(),
+                "mass_lost_fraction_of_inflow": float((lost[-1] - lost[0]).sum() / max((inflow[-1] - inflow[0]).sum(), 1e-300)),
                 "mass_inside_start_kg_per_m": m[0].tolist(), "mass_inside_end_kg_per_m": m[-1].tolist()}
 
     def dataset(self, attrs: dict, phase_names: list[str]) -> xr.Dataset:
@@ -116,6 +119,9 @@ class Recorder:
                 "mass_out": (("time", "phase"), np.array(d["mass_out"]),
                              {"units": "kg/m", "long_name": "mass that left through the outlet since t = 0, "
                                                            "per unit depth"}),
+                "mass_lost": (("time", "phase"), np.array(d["mass_lost"]),
+                              {"units": "kg/m", "long_name": "mass of fluid that broke through a wall and left the "
+                                                            "domain since t = 0 (removed), per unit depth"}),
                 "steps": (("time",), np.array(d["steps"], dtype=np.int64),
                           {"units": "1", "long_name": "time steps taken"}),
                 "n_particles": (("time",), np.array(d["n_particles"], dtype=np.int64),

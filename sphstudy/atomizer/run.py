@@ -147,8 +147,7 @@ class AtomizerRun:
 
         with np.load(self.paths["checkpoint"], allow_pickle=False) as z:
             if str(z["fingerprint"]) != self.fingerprint():
-                raise RunError(f"--resume: {self.paths['checkpoint']} was written by a run with other parameters "
-                               "(case, preset, resolution or code version); delete it or drop --resume")
+                return None, 0
             state = {k[4:]: z[k] for k in z.files if k.startswith("sim_")}
             self.recorder.load({k: z[k] for k in z.files if k.startswith("rec_")})
             next_sample = int(z["next_sample"])
@@ -162,11 +161,20 @@ class AtomizerRun:
         check_output_dir(self.out)
         self.t0 = time.perf_counter()
         self.wall_before = 0.0
+        sim, k0 = None, 0
         if resume and self.paths["checkpoint"].exists():
             sim, k0 = self.load_checkpoint()
-            print(f"sphstudy run: resuming {self.case} from {self.paths['checkpoint']} at sample {k0} "
-                  f"(t = {sim.time * 1e3:.4g} ms, step {sim.steps})", file=sys.stderr)
-        else:
+            if sim is None:
+                # Another run's checkpoint (other case, preset, resolution, duration or code):
+                # set aside, not deleted, and this run starts from t = 0.
+                stale = self.paths["checkpoint"].with_name(f"{self.case}.stale-checkpoint.npz")
+                os.replace(self.paths["checkpoint"], stale)
+                print(f"sphstudy run: {self.paths['checkpoint']} was written with other parameters; moved to "
+                      f"{stale.name}, starting from t = 0", file=sys.stderr)
+            else:
+                print(f"sphstudy run: resuming {self.case} from {self.paths['checkpoint']} at sample {k0} "
+                      f"(t = {sim.time * 1e3:.4g} ms, step {sim.steps})", file=sys.stderr)
+        if sim is None:
             sim, k0 = Simulation(self.built.scene, threads=self.preset.threads), 0
         self.n_particles_start = sim.n_particles
         rate = self.preset.sample_rate

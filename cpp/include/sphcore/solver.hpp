@@ -118,6 +118,7 @@ class Solver {
   // outlet, and that the fluid holds now, per phase.
   const std::vector<Real>& mass_in() const { return mass_.in; }
   const std::vector<Real>& mass_out() const { return mass_.out; }
+  const std::vector<Real>& mass_lost() const { return mass_.lost; }
   std::vector<Real> fluid_mass_by_phase() const;
 
   // Checkpointing. The state a step needs beyond the particle fields is the time, the step
@@ -129,7 +130,7 @@ class Solver {
   // Call after loading every particle field (acc included) of a checkpoint.
   void restore(Real time, long steps, long list_builds, long last_reorder_step, Real travel_since_build,
                const std::vector<Real>& positions_at_build, const std::vector<Real>& mass_in,
-               const std::vector<Real>& mass_out, std::int32_t next_id);
+               const std::vector<Real>& mass_out, const std::vector<Real>& mass_lost, std::int32_t next_id);
   void reset_timers() { timers_ = PhaseTimers{}; }
 
   // Diagnostics over fluid particles.

@@ -6,9 +6,9 @@
 // When one crosses the buffer's edge plane it becomes fluid and a copy re-enters the buffer one
 // buffer length upstream, so the buffer keeps its lattice and the inflow rate is exactly the
 // prescribed one. A fluid particle that crosses the outlet plane becomes Kind::Outflow: its
-// pressure is set to p_back (the paper's constant-pressure outlet), its velocity is frozen
-// (with a least outward speed, so that it cannot drift back), and it is removed once it is one
-// buffer length beyond the plane. The mass that enters and leaves is counted per phase.
+// pressure is set to p_back (the paper's constant-pressure outlet), its velocity is frozen to
+// its outward component (no less than a least outward speed, so that it cannot drift back or
+// sideways), and it is removed once it is one buffer length beyond the plane. The mass that enters and leaves is counted per phase.
 //
 // The update runs when the neighbour lists are rebuilt (every few steps, when particles may
 // have moved half the Verlet skin), so a scene with open boundaries keeps the skin's saving;
@@ -41,12 +41,15 @@ struct OpenBoundaryParams {
   Outlet outlet;
   // Fluid of a duct (group > 0) joins the open cavity (group 0) once x > release_x [m].
   Real release_x = std::numeric_limits<Real>::infinity();
+  // With open boundaries a fluid particle that leaves the domain (one that broke through a
+  // wall) is removed and its mass counted as lost, instead of stopping the run.
+  bool remove_escaped = false;
   bool active() const { return !inflows.empty() || outlet.enabled || release_x < std::numeric_limits<Real>::infinity(); }
 };
 
 // Mass per unit depth [kg/m] that entered and left the fluid, per phase.
 struct MassCounters {
-  std::vector<Real> in, out;
+  std::vector<Real> in, out, lost;
 };
 
 // Applies the conversions above; returns true when the particle set or a group changed.

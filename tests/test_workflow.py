@@ -1,0 +1,214 @@
+"""The snakemake campaign (workflow/): its DAG, its config checks, and a real smoke campaign.
+
+Every run happens in a temporary folder with a copy of the workflow, so that a test can edit an
+analysis script without touching the repository.  The end-to-end campaign runs the real
+`sphstudy run --preset smoke` on two cases (one per nozzle) and is shared by the tests after it.
+"""
+
+import csv
+import importlib.util
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from sphstudy.campaign import child_environment
+from sphstudy.cases.table import CASES
+
+WORKFLOW = Path(__file__).resolve().parents[1] / "workflow"
+# One case per nozzle, both with liquid: they make Table 3 and both panels of Fig. 8.
+SMOKE_CASES = ("PL4", "AL2M4")
+
+
+def campaign(*argv, cwd: Path, workflow: Path = WORKFLOW) -> subprocess.CompletedProcess:
+    """`sphstudy campaign ...` (through the module, so the test does not depend on PATH)."""
+    return subprocess.run([sys.executable, "-m", "sphstudy.campaign", "--workflow-dir", str(workflow), *argv],
+                          cwd=cwd, env=child_environment(), capture_output=True, text=True, timeout=900)
+
+
+def snakemake(*argv, cwd: Path, workflow: Path = WORKFLOW) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(workflow / "Snakefile"),
+                           "--cores", "1", *argv], cwd=cwd, env=child_environment(), capture_output=True,
+                          text=True, timeout=300)
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """The "Job stats" table of a snakemake dry run, as {rule: count}."""
+    counts = {}
+    table = output.split("Job stats:", 1)[1]
+    for line in table.splitlines()[3:]:
+        fields = line.split()
+        if len(fields) != 2 or not fields[1].isdigit():
+            break
+        counts[fields[0]] = int(fields[1])
+    return counts
+
+
+def load_script(name: str):
+    """A workflow script as a module (its snakemake entry point runs only under snakemake)."""
+    spec = importlib.util.spec_from_file_location(name, WORKFLOW / "scripts" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def default_sweep() -> list[tuple[str, str, int]]:
+    config = yaml.safe_load((WORKFLOW / "config" / "config.yaml").read_text())["accuracy"]
+    sweep = config["sweeps"][config["sweep"]]
+    return [(name, kernel, n) for name, spec in sweep.items() for kernel in spec["kernels"] for n in spec["n"]]
+
+
+def test_dry_run_has_one_simulation_per_table2_case_and_the_aggregates(tmp_path):
+    result = campaign("--dry-run", "--preset", "demo", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    counts = job_counts(result.stdout + result.stderr)
+    simulated = set(re.findall(r"rule simulate:.*?wildcards: case=(\w+)", result.stdout + result.stderr, re.S))
+    assert simulated == set(CASES)
+    assert counts["simulate"] == counts["analyse_case"] == len(CASES)
+    for aggregate in ("table3_csv", "cases_csv", "fig6_profiles", "fig8_frequency", "campaign_record",
+                      "accuracy_csv", "all"):
+        assert counts[aggregate] == 1, aggregate
+    sweep = default_sweep()
+    assert counts["validate_case"] == len(sweep)
+    assert counts["pareto_plot"] == len({name for name, _, _ in sweep})
+    assert not (tmp_path / "results").exists(), "a dry run must not write results"
+
+
+@pytest.mark.parametrize("argv, key, allowed", [
+    (["--config", "preset=bogus"], "'preset'", "smoke, demo, quick, paper"),
+    (["--config", "cases=PL4,NOPE"], "'cases'", "PG6, PG8, PL4"),
+    (["--config", "dx_m=-1e-4"], "'dx_m'", "a number > 0"),
+    (["--configfile", "negative_n.yaml"], "'accuracy.sweeps.default.couette.n'", "whole numbers >= 4"),
+])
+def test_bad_config_fails_before_any_job(tmp_path, argv, key, allowed):
+    (tmp_path / "negative_n.yaml").write_text("accuracy:\n  sweeps:\n    default:\n      couette: {n: [10, -5]}\n")
+    result = snakemake(*argv, cwd=tmp_path)
+    assert result.returncode != 0
+    message = next(line for line in result.stderr.splitlines() if line.startswith("bad campaign config"))
+    assert key in message and allowed in message, message
+    assert not (tmp_path / "results").exists(), "no job may run on a bad config"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--preset", "bogus"], "--preset: unknown preset 'bogus'; allowed: smoke, demo, quick, paper"),
+    (["--cases", "PL4,XX"], "--cases: unknown case 'XX'; allowed: all, or any of PG6"),
+    (["--cores", "-2"], "--cores: must be a whole number > 0"),
+    (["--profile", "no_such_profile"], "--profile: no profile 'no_such_profile'; allowed: a folder, or one of slurm"),
+])
+def test_campaign_rejects_bad_arguments_before_snakemake(tmp_path, argv, message):
+    result = campaign(*argv, cwd=tmp_path)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.stderr
+    assert not (tmp_path / ".snakemake").exists(), "snakemake must not have started"
+
+
+def test_pareto_front_is_the_set_of_non_dominated_runs():
+    pareto_front = load_script("pareto_plot").pareto_front
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        points = [tuple(p) for p in rng.integers(0, 6, size=(8, 2)).astype(float)]  # ties on purpose
+        dominated = {i for i, p in enumerate(points) for q in points
+                     if q[0] <= p[0] and q[1] <= p[1] and q != p}
+        # Among exact duplicates the front keeps one representative.
+        expected = {points[i] for i in range(len(points)) if i not in dominated}
+        front = pareto_front(points)
+        assert {points[i] for i in front} == expected
+        assert len(front) == len(expected)
+
+
+@pytest.mark.parametrize("observed, reference, verdict", [
+    ("Puls.", "Puls.", "yes"), ("Flap.", "Puls.", "no"), ("Puls./Flap.", "Flap.", "partial"),
+    ("Flap.", "Puls./Flap.", "partial"), (None, "Puls.", "n/a"),
+])
+def test_table3_agreement(observed, reference, verdict):
+    assert load_script("table3").agreement(observed, reference) == verdict
+
+
+@pytest.fixture(scope="module")
+def smoke_campaign(tmp_path_factory):
+    """A smoke campaign of two cases through `sphstudy campaign`, with its report."""
+    root = tmp_path_factory.mktemp("campaign")
+    workflow = root / "workflow"
+    shutil.copytree(WORKFLOW, workflow)
+    result = campaign("--preset", "smoke", "--cases", ",".join(SMOKE_CASES), "--cores", "2", "--target", "report",
+                      cwd=root, workflow=workflow)
+    logs = "\n".join(f"--- {p}\n{p.read_text()[-2000:]}" for p in sorted(root.glob("results/smoke/logs/**/*.log")))
+    assert result.returncode == 0, result.stderr[-4000:] + logs
+    return root, workflow
+
+
+def test_smoke_campaign_writes_table3_summaries_and_report(smoke_campaign):
+    root, _ = smoke_campaign
+    run = root / "results" / "smoke"
+    with open(run / "table3.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [row["case"] for row in rows] == list(SMOKE_CASES)
+    agreement = load_script("table3").agreement
+    for row in rows:
+        case = CASES[row["case"]]
+        summary = json.loads((run / row["case"] / "summary.json").read_text())
+        assert row["mode_experiment"] == case.mode_experiment
+        assert row["mode_paper_simulation"] == case.mode_paper_simulation
+        assert row["mode_this_run"] == (summary["mode_table3"] or "")
+        assert row["agreement_experiment"] == agreement(summary["mode_table3"], case.mode_experiment)
+        assert summary["mode_table3"] in (None, "Puls.", "Flap.", "Puls./Flap.")
+        # A quantity is either given or explained: a smoke record is too short for some of them.
+        if summary["f_peak_hz"] is None or summary["mode_table3"] is None:
+            assert summary["notes"], summary
+        else:
+            assert summary["f_resolution_hz"] > 0
+        assert summary["run"]["steps"] > 0 and summary["run"]["n_particles"] > 0
+    assert (run / "fig8_frequency.png").stat().st_size > 0
+    assert not (run / "fig6_profiles.png").exists(), "no gas-only case was asked for"
+    report = (run / "report.html").read_text()
+    for shown in ("table3.csv", "fig8_frequency.png", "cases.csv", "PL4.png"):
+        assert shown in report, shown
+
+
+def test_analysis_change_reruns_only_the_analysis(smoke_campaign):
+    root, workflow = smoke_campaign
+    script = workflow / "scripts" / "analyse_case.py"
+    script.write_text(script.read_text() + "\n# an edit to the analysis\n")
+    result = campaign("--preset", "smoke", "--cases", ",".join(SMOKE_CASES), "--target", "report", "--dry-run",
+                      cwd=root, workflow=workflow)
+    assert result.returncode == 0, result.stderr
+    counts = job_counts(result.stdout + result.stderr)
+    assert "simulate" not in counts, counts
+    assert counts["analyse_case"] == len(SMOKE_CASES)
+
+
+def test_lost_output_is_resimulated_with_resume(smoke_campaign):
+    """What a killed campaign leaves (a case without its probe file) is simulated again, and the
+    simulation is asked to resume from its checkpoint."""
+    root, workflow = smoke_campaign
+    (root / "results" / "smoke" / "PL4" / "PL4.nc").unlink()
+    result = campaign("--preset", "smoke", "--cases", ",".join(SMOKE_CASES), "--target", "table3", "--dry-run",
+                      cwd=root, workflow=workflow)
+    assert result.returncode == 0, result.stderr
+    output = result.stdout + result.stderr
+    assert job_counts(output)["simulate"] == 1
+    commands = [line for line in output.splitlines() if " run PL4 " in line]
+    assert commands and all("--resume" in line for line in commands), output
+
+
+def test_accuracy_study_tables_and_plots_a_sweep(tmp_path):
+    result = campaign("--target", "accuracy", "--accuracy-sweep", "tiny", "--cores", "2", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-4000:]
+    config = yaml.safe_load((WORKFLOW / "config" / "config.yaml").read_text())
+    sweep = config["accuracy"]["sweeps"]["tiny"]
+    with open(tmp_path / "results" / "accuracy" / "accuracy.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    expected = {(name, kernel, n) for name, spec in sweep.items() for kernel in spec["kernels"] for n in spec["n"]}
+    assert {(r["case"], r["kernel"], int(r["n"])) for r in rows} == expected
+    for row in rows:
+        assert int(row["particles"]) > 0 and int(row["steps"]) > 0
+        assert float(row["wall_s"]) > 0 and 0 <= float(row["error"]) < 1
+    for name in sweep:
+        assert (tmp_path / "results" / "accuracy" / f"{name}_pareto.png").stat().st_size > 0

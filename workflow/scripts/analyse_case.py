@@ -1,0 +1,113 @@
+"""One case's probe file -> its summary.json (called by rule analyse_case).
+
+Never fails on a short or quiet record: a quantity the data cannot give is null, with a note
+saying why (a smoke-preset run lasts a fraction of one period of the jet).  A file that breaks the
+probe schema is a simulation bug and does fail the job, loudly.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from sphstudy.analysis import analyze, load_probes, velocity_profiles
+from sphstudy.cases.table import CASES, NOZZLES
+
+#: The analysis reports "pulsating"/"flapping"/"Puls./Flap."; Table 3 abbreviates.
+TABLE3_SPELLING = {"pulsating": "Puls.", "flapping": "Flap.", "Puls./Flap.": "Puls./Flap."}
+
+SPECTRAL_KEYS = (
+    "f_peak_hz", "f_resolution_hz", "phase_rad", "coherence", "symmetry", "mode", "mode_symmetric_share",
+    "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s", "wave_speed_uncertainty_m_s",
+    "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m",
+)
+RUN_ATTRIBUTES = ("dx_m", "t_end_s", "wall_time_s", "steps", "n_particles")
+
+#: A spectral peak counts only this many resolution steps above 0 Hz or more: at one step the
+#: record holds about one period, and the "peak" is the record length, not the jet.
+MIN_PEAK_BINS = 2
+#: What follows from the peak frequency, nulled with it when the peak is not resolved.
+FROM_THE_PEAK = ("f_peak_hz", "phase_rad", "coherence", "symmetry", "wave_speed_m_s",
+                 "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m")
+
+
+def profile_statistics(profiles) -> dict:
+    """Headline numbers of the LDA-line profiles: the extrema Fig. 6 is read for."""
+    y_m = profiles["line_y"].values
+
+    def extreme(name, pick):
+        values = profiles[name].values
+        index = int(pick(values))
+        return float(values[index]), float(y_m[index])
+
+    stats = {}
+    for name, pick in (("u_mean", np.argmax), ("u_rms", np.argmax), ("v_mean", np.argmax), ("v_rms", np.argmax)):
+        stats[f"{name}_max_m_s"], stats[f"{name}_max_at_y_m"] = extreme(name, pick)
+    stats["v_mean_min_m_s"], stats["v_mean_min_at_y_m"] = extreme("v_mean", np.argmin)
+    return stats
+
+
+def summarise(probes_path: str, record_path: str, case: str) -> dict:
+    """The summary of one case: Table 2 inputs, analysis results (null where impossible), run cost."""
+    info = CASES[case]
+    dataset = load_probes(probes_path)  # schema violations propagate: a broken file is not a result
+    run_record = json.loads(Path(record_path).read_text())
+    summary = {
+        "case": case,
+        "nozzle": info.nozzle,
+        "liquid": info.liquid,
+        "mdot_gas_kg_h": info.mdot_gas_kg_h,
+        "U_gas_m_s": info.U_gas,
+        "mode_experiment": info.mode_experiment,
+        "mode_paper_simulation": info.mode_paper_simulation,
+        "preset": dataset.attrs.get("preset"),
+        "n_samples": int(dataset.sizes["time"]),
+        "record_length_s": float(dataset["time"].values[-1] - dataset["time"].values[0]),
+        **{key: None for key in SPECTRAL_KEYS},
+        "mode_table3": None,
+        "profiles": None,
+        "profile_statistics": None,
+        "run": {**{key: _plain(dataset.attrs.get(key)) for key in RUN_ATTRIBUTES}, "record": run_record},
+        "notes": [],
+    }
+    if info.liquid is None:
+        summary["notes"].append("gas-only case: no liquid signal, the LDA-line profiles only")
+    else:
+        try:
+            result = analyze(dataset, liquid_diameter_m=NOZZLES[info.nozzle]["D_l"])
+        except ValueError as error:  # too short for a spectrum, or probes that never see liquid
+            summary["notes"].append(f"no spectral analysis: {error}")
+        else:
+            summary.update({key: result.get(key) for key in SPECTRAL_KEYS})
+            summary["notes"] += result["notes"]
+            peak, resolution = result["f_peak_hz"], result["f_resolution_hz"]
+            if peak is not None and resolution is not None and peak < MIN_PEAK_BINS * resolution:
+                summary.update({key: None for key in FROM_THE_PEAK})
+                summary["notes"].append(
+                    f"record too short for a frequency: peak {peak:.4g} Hz is within {MIN_PEAK_BINS} resolution "
+                    f"steps ({resolution:.4g} Hz) of 0 Hz; frequency, symmetry and wave speed left empty")
+            if result["mode"] is not None:
+                summary["mode_table3"] = TABLE3_SPELLING[result["mode"]]
+    if "u" in dataset:
+        profiles = velocity_profiles(dataset)
+        summary["profiles"] = {
+            "line_y_m": profiles["line_y"].values.tolist(),
+            **{f"{name}_m_s": profiles[name].values.tolist() for name in ("u_mean", "u_rms", "v_mean", "v_rms")},
+        }
+        summary["profile_statistics"] = profile_statistics(profiles)
+    else:
+        summary["notes"].append("no LDA line in the probe file: no profiles")
+    return summary
+
+
+def _plain(value):
+    return value.item() if hasattr(value, "item") else value
+
+
+if "snakemake" in globals():
+    # Tracebacks and warnings go to the job's log (left open: the interpreter writes to it last).
+    sys.stderr = log = open(snakemake.log[0], "w")
+    summary = summarise(snakemake.input.probes, snakemake.input.record, snakemake.wildcards.case)
+    Path(snakemake.output.summary).write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
+    print(f"{summary['case']}: mode {summary['mode_table3']}, f_peak {summary['f_peak_hz']} Hz; "
+          f"notes: {summary['notes']}", file=log)
