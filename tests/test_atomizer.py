@@ -12,6 +12,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -23,6 +24,7 @@ from sphstudy import Numerics, Simulation
 from sphstudy.analysis.schema import load_probes
 from sphstudy.atomizer import AtomizerRun, build_atomizer_scene, max_dx, preset
 from sphstudy.atomizer.scene import ATOMIZER_NUMERICS
+from sphstudy.campaign import child_environment
 from sphstudy.cases.table import CASES
 from sphstudy.config import KIND_CODES
 
@@ -31,8 +33,10 @@ SHORT = 0.1e-3  # [s] simulated time of the short runs
 
 
 def _cli(*args, check=True, **kw):
+    # From a neutral folder, with the package this test imported: a checkout's own sphstudy/
+    # folder (no compiled core in a fresh clone) must not shadow the installed package.
     return subprocess.run([sys.executable, "-m", "sphstudy.cli", *args], capture_output=True, text=True,
-                          check=check, **kw)
+                          check=check, cwd=tempfile.gettempdir(), env=child_environment(), **kw)
 
 
 @pytest.mark.parametrize("name", ["PL6", "AL2M5"])
@@ -110,7 +114,8 @@ def short_runs(tmp_path_factory):
     out = tmp_path_factory.mktemp("atomizer")
     records = {}
     for name in ("PL6", "AL2M5"):
-        r = _cli("run", name, "--preset", "smoke", "--t-end", str(SHORT), "--out", str(out), "--no-progress", "--json")
+        r = _cli("run", name, "--preset", "smoke", "--t-end", str(SHORT), "--out", str(out), "--no-progress", "--json",
+                 "--snapshot-rate", "20000")
         records[name] = json.loads(r.stdout)
     return out, records
 
@@ -139,13 +144,25 @@ def test_run_outputs(short_runs, name):
     assert records[name]["mass_balance_residual"] < 1e-12
 
 
+def test_particle_snapshots(short_runs):
+    out, _ = short_runs
+    with xr.open_dataset(out / "PL6_particles.nc") as ds:
+        # 20 kHz over 0.1 ms: snapshots at 0, 50 and 100 us.
+        np.testing.assert_allclose(ds["snapshot_time"].values, [0.0, 5e-5, 1e-4], atol=1e-12)
+        assert int(ds["count"].sum()) == ds.sizes["record"]
+        for v in ("x", "y", "u", "v", "p", "rho"):
+            assert ds[v].attrs["units"] and ds[v].attrs["long_name"]
+        assert np.isfinite(ds["p"].values).all()
+
+
 def test_resume_equals_uninterrupted(tmp_path, short_runs):
     # Kill a run (SIGKILL, no clean-up) after its first checkpoint, resume it, and compare
     # with the uninterrupted run of the fixture: every sample equal, none lost or repeated.
     out, _ = short_runs
     cmd = [sys.executable, "-m", "sphstudy.cli", "run", "AL2M5", "--preset", "smoke", "--t-end", str(SHORT),
-           "--out", str(tmp_path), "--no-progress", "--checkpoint-every", "0.3"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+           "--out", str(tmp_path), "--no-progress", "--checkpoint-every", "0.3", "--snapshot-rate", "20000"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tempfile.gettempdir(),
+                            env=child_environment())
     checkpoint = tmp_path / "AL2M5.checkpoint.npz"
     deadline = time.monotonic() + 120
     while not checkpoint.exists() and proc.poll() is None and time.monotonic() < deadline:
@@ -157,13 +174,15 @@ def test_resume_equals_uninterrupted(tmp_path, short_runs):
     assert killed, "the run finished before it could be killed: make it longer"
     assert not (tmp_path / "AL2M5.nc").exists()
     r = _cli("run", "AL2M5", "--preset", "smoke", "--t-end", str(SHORT), "--out", str(tmp_path), "--no-progress",
-             "--resume")
+             "--resume", "--snapshot-rate", "20000")
     assert "resuming AL2M5" in r.stderr
-    with xr.open_dataset(out / "AL2M5.nc") as a, xr.open_dataset(tmp_path / "AL2M5.nc") as b:
-        assert a.sizes == b.sizes
-        for v in a.data_vars:
-            np.testing.assert_array_equal(a[v].values, b[v].values, err_msg=v)
-        np.testing.assert_array_equal(a["time"].values, b["time"].values)
+    for name in ("AL2M5.nc", "AL2M5_particles.nc"):
+        with xr.open_dataset(out / name) as a, xr.open_dataset(tmp_path / name) as b:
+            assert a.sizes == b.sizes
+            for v in a.data_vars:
+                np.testing.assert_array_equal(a[v].values, b[v].values, err_msg=f"{name}: {v}")
+            for c in a.coords:
+                np.testing.assert_array_equal(a[c].values, b[c].values, err_msg=f"{name}: {c}")
 
 
 def test_resume_sets_another_runs_checkpoint_aside(tmp_path, short_runs):
@@ -198,8 +217,10 @@ def test_bad_input_exits_2_before_running(args, message):
 def test_blow_up_stops_with_step_particle_field_and_keeps_samples(tmp_path):
     from sphstudy.simulation import NumericalBlowUp
 
-    numerics = dataclasses.replace(ATOMIZER_NUMERICS, max_speed=60.0)  # below the jet's speed
-    run = AtomizerRun("PG6", preset("smoke").replace(t_end=SHORT), tmp_path, progress=False, numerics=numerics)
+    # 100 m/s is above the slots' initial centre speed (8/7 U_g = 94 m/s) and below the start-up
+    # overshoot of the jets (110-130 m/s within 0.2 ms at this resolution, measured).
+    numerics = dataclasses.replace(ATOMIZER_NUMERICS, max_speed=100.0)
+    run = AtomizerRun("PG6", preset("smoke"), tmp_path, progress=False, numerics=numerics)
     with pytest.raises(NumericalBlowUp, match=r"step \d+, t = .* particle \d+ .* field 'velocity'"):
         run.run()
     with xr.open_dataset(tmp_path / "PG6.partial.nc") as ds:

@@ -32,6 +32,9 @@ from .scene import AtomizerScene, build_atomizer_scene, inflow_velocity
 from .snapshot import write_snapshot_png
 
 
+SNAPSHOT_FIELDS = ("pos", "vel", "p", "rho", "phase", "kind")
+
+
 class RunError(ValueError):
     """Bad input to a run, found before it starts."""
 
@@ -133,6 +136,11 @@ class AtomizerRun:
     def save_checkpoint(self, sim, next_sample: int) -> None:
         arrays = {f"sim_{k}": np.asarray(v) for k, v in sim.state().items()}
         arrays.update(self.recorder.arrays())
+        if self.snapshots:  # the particle snapshots taken so far survive a kill too
+            arrays["snap_time"] = np.array([snap["time"] for snap in self.snapshots])
+            arrays["snap_count"] = np.array([len(snap["pos"]) for snap in self.snapshots])
+            for k in SNAPSHOT_FIELDS:
+                arrays[f"snap_{k}"] = np.concatenate([snap[k] for snap in self.snapshots])
         arrays["next_sample"] = np.array(next_sample)
         arrays["fingerprint"] = np.array(self.fingerprint())
         arrays["wall_s_before"] = np.array(self.wall_before + time.perf_counter() - self.t0)
@@ -151,6 +159,11 @@ class AtomizerRun:
             state = {k[4:]: z[k] for k in z.files if k.startswith("sim_")}
             self.recorder.load({k: z[k] for k in z.files if k.startswith("rec_")})
             next_sample = int(z["next_sample"])
+            if "snap_time" in z.files:
+                bounds = np.concatenate([[0], np.cumsum(z["snap_count"])])
+                fields = {k: z[f"snap_{k}"] for k in SNAPSHOT_FIELDS}
+                self.snapshots = [{"time": float(t), **{k: v[a:b] for k, v in fields.items()}}
+                                  for t, a, b in zip(z["snap_time"], bounds[:-1], bounds[1:])]
             self.wall_before = float(z["wall_s_before"])
         return Simulation(self.built.scene, threads=self.preset.threads, state=state), next_sample
 
@@ -255,7 +268,7 @@ class AtomizerRun:
         import xarray as xr
 
         counts = np.array([len(s["pos"]) for s in self.snapshots])
-        cat = {k: np.concatenate([s[k] for s in self.snapshots]) for k in ("pos", "vel", "p", "rho", "phase", "kind")}
+        cat = {k: np.concatenate([s[k] for s in self.snapshots]) for k in SNAPSHOT_FIELDS}
         ds = xr.Dataset(
             {"x": ("record", cat["pos"][:, 0], {"units": "m", "long_name": "particle x"}),
              "y": ("record", cat["pos"][:, 1], {"units": "m", "long_name": "particle y"}),
