@@ -50,7 +50,6 @@ void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support
   const Domain& dom = grid.domain();
   const auto& start = grid.cell_start();
   const auto& sorted = grid.sorted();
-  const int nx = grid.nx(), ny = grid.ny();
   if (stride_ <= 0) stride_ = 32;
   count_.resize(n);
 
@@ -64,33 +63,18 @@ void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support
       const int cx = grid.cell_x(xi), cy = grid.cell_y(yi);
       Index* out = &index_[static_cast<std::size_t>(i) * stride_];
       int c = 0;
-      for (int oy = -1; oy <= 1; ++oy) {
-        int y = cy + oy;
-        if (y < 0 || y >= ny) {
-          if (!dom.periodic_y) continue;
-          y = (y + ny) % ny;
-        }
-        for (int ox = -1; ox <= 1; ++ox) {
-          int x = cx + ox;
-          if (x < 0 || x >= nx) {
-            if (!dom.periodic_x) continue;
-            x = (x + nx) % nx;
-          }
-          // With fewer than 3 cells in a periodic direction a cell would be visited twice;
-          // CellGrid::build forbids that.
-          const int cell = y * nx + x;
-          for (Index s = start[cell]; s < start[cell + 1]; ++s) {
-            const Index j = sorted[s];
-            if (j == i) continue;
-            Real dx = xi - ps.pos[2 * j], dy = yi - ps.pos[2 * j + 1];
-            dom.wrap_displacement(dx, dy);
-            if (dx * dx + dy * dy < r2max && (!use_groups || visible(gi, ki, ps.group[j], ps.kind[j]))) {
-              if (c < stride_) out[c] = j;
-              ++c;
-            }
+      grid.for_each_stencil_cell(cx, cy, [&](int cell) {
+        for (Index s = start[cell]; s < start[cell + 1]; ++s) {
+          const Index j = sorted[s];
+          if (j == i) continue;
+          Real dx = xi - ps.pos[2 * j], dy = yi - ps.pos[2 * j + 1];
+          dom.wrap_displacement(dx, dy);
+          if (dx * dx + dy * dy < r2max && (!use_groups || visible(gi, ki, ps.group[j], ps.kind[j]))) {
+            if (c < stride_) out[c] = j;
+            ++c;
           }
         }
-      }
+      });
       count_[i] = c;
       overflow = std::max(overflow, c);
     }

@@ -5,6 +5,8 @@ import json
 import sys
 from pathlib import Path
 
+from sphstudy.report_tables import write_html_table
+
 COLUMNS = ("case", "mode_experiment", "mode_paper_simulation", "mode_this_run", "agreement_experiment",
            "agreement_paper_simulation", "f_peak_hz", "f_resolution_hz", "symmetry")
 
@@ -44,23 +46,10 @@ def write_csv(rows: list[dict], path: str, columns=COLUMNS) -> None:
         writer.writerows({key: "" if row[key] is None else row[key] for key in columns} for row in rows)
 
 
-def write_html(rows: list[dict], columns, path: str, title: str) -> None:
-    """The table as a small HTML page: the report shows HTML inline, a CSV only as a download."""
-    import pandas as pd
-
-    frame = pd.DataFrame(rows, columns=list(columns)).astype(object)
-    table = frame.where(frame.notna(), "").to_html(index=False, border=0)  # empty, not "None"
-    style = ("body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse} "
-             "th,td{padding:3px 8px;border-bottom:1px solid #ddd;text-align:left} th{background:#f0f0f0}")
-    with open(path, "w") as handle:
-        handle.write(f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{title}</title>"
-                     f"<style>{style}</style></head><body><h3>{title}</h3>{table}</body></html>\n")
-
-
 if "snakemake" in globals():
     # Tracebacks and warnings go to the job's log (left open: the interpreter writes to it last).
     sys.stderr = log = open(snakemake.log[0], "w")
     summaries = [json.loads(Path(path).read_text()) for path in snakemake.input.summaries]
     rows = table3_rows(summaries)
     write_csv(rows, snakemake.output.table)
-    write_html(rows, COLUMNS, snakemake.output.html, f"Table 3, preset {snakemake.config['preset']}: jet modes")
+    write_html_table(rows, COLUMNS, snakemake.output.html, f"Table 3, preset {snakemake.config['preset']}: jet modes")

@@ -25,6 +25,28 @@ class CellGrid {
   int cell_x(Real x) const;
   int cell_y(Real y) const;
   const Domain& domain() const { return domain_; }
+  // Calls f(cell) for the 3x3 block of cells around (cx, cy), wrapped where the domain is
+  // periodic and clipped where it is not.
+  template <class F>
+  void for_each_stencil_cell(int cx, int cy, F&& f) const {
+    for (int oy = -1; oy <= 1; ++oy) {
+      int y = cy + oy;
+      if (y < 0 || y >= ny_) {
+        if (!domain_.periodic_y) continue;
+        y = (y + ny_) % ny_;
+      }
+      for (int ox = -1; ox <= 1; ++ox) {
+        int x = cx + ox;
+        if (x < 0 || x >= nx_) {
+          if (!domain_.periodic_x) continue;
+          x = (x + nx_) % nx_;
+        }
+        // With fewer than 3 cells in a periodic direction a cell would be visited twice;
+        // build() forbids that.
+        f(y * nx_ + x);
+      }
+    }
+  }
 
  private:
   Domain domain_;

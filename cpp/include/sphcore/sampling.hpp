@@ -24,40 +24,26 @@ void sample_points(const Particles& ps, const CellGrid& grid, const Domain& dom,
   out.assign(static_cast<std::size_t>(m) * kSampleColumns, 0.0);
   const auto& start = grid.cell_start();
   const auto& sorted = grid.sorted();
-  const int nx = grid.nx(), ny = grid.ny();
 #pragma omp parallel for schedule(static)
   for (Index q = 0; q < m; ++q) {
     const Real xq = points[2 * q], yq = points[2 * q + 1];
     const int cx = grid.cell_x(xq), cy = grid.cell_y(yq);
     Real sw = 0, sl = 0, su = 0, sv = 0;
-    for (int oy = -1; oy <= 1; ++oy) {
-      int y = cy + oy;
-      if (y < 0 || y >= ny) {
-        if (!dom.periodic_y) continue;
-        y = (y + ny) % ny;
+    grid.for_each_stencil_cell(cx, cy, [&](int cell) {
+      for (Index s = start[cell]; s < start[cell + 1]; ++s) {
+        const Index b = sorted[s];
+        if (!is_fluid_like(ps.kind[b])) continue;
+        Real dx = xq - ps.pos[2 * b], dy = yq - ps.pos[2 * b + 1];
+        dom.wrap_displacement(dx, dy);
+        const Real r2 = dx * dx + dy * dy;
+        if (r2 >= kernel.support2) continue;
+        const Real w = ps.vol[b] * kernel.W(std::sqrt(r2));
+        sw += w;
+        if (ps.phase[b] == liquid_phase) sl += w;
+        su += w * ps.vel[2 * b];
+        sv += w * ps.vel[2 * b + 1];
       }
-      for (int ox = -1; ox <= 1; ++ox) {
-        int x = cx + ox;
-        if (x < 0 || x >= nx) {
-          if (!dom.periodic_x) continue;
-          x = (x + nx) % nx;
-        }
-        const int cell = y * nx + x;
-        for (Index s = start[cell]; s < start[cell + 1]; ++s) {
-          const Index b = sorted[s];
-          if (!is_fluid_like(ps.kind[b])) continue;
-          Real dx = xq - ps.pos[2 * b], dy = yq - ps.pos[2 * b + 1];
-          dom.wrap_displacement(dx, dy);
-          const Real r2 = dx * dx + dy * dy;
-          if (r2 >= kernel.support2) continue;
-          const Real w = ps.vol[b] * kernel.W(std::sqrt(r2));
-          sw += w;
-          if (ps.phase[b] == liquid_phase) sl += w;
-          su += w * ps.vel[2 * b];
-          sv += w * ps.vel[2 * b + 1];
-        }
-      }
-    }
+    });
     Real* o = &out[static_cast<std::size_t>(q) * kSampleColumns];
     o[kSampleWeight] = sw;
     if (sw > min_weight) {
