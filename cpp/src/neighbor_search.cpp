@@ -44,7 +44,8 @@ void CellGrid::build(const Particles& ps, const Domain& domain, Real support) {
   for (Index i = 0; i < n; ++i) sorted_[fill[cell_index_[i]]++] = i;
 }
 
-void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support, bool use_groups) {
+template <bool UseGroups>
+void NeighborList::build_impl(const Particles& ps, const CellGrid& grid, Real support) {
   const Index n = ps.size();
   const Real r2max = support * support;
   const Domain& dom = grid.domain();
@@ -59,7 +60,7 @@ void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support
 #pragma omp parallel for schedule(static) reduction(max : overflow)
     for (Index i = 0; i < n; ++i) {
       const Real xi = ps.pos[2 * i], yi = ps.pos[2 * i + 1];
-      const std::int32_t gi = use_groups ? ps.group[i] : 0, ki = ps.kind[i];
+      [[maybe_unused]] const std::int32_t gi = UseGroups ? ps.group[i] : 0, ki = ps.kind[i];
       const int cx = grid.cell_x(xi), cy = grid.cell_y(yi);
       Index* out = &index_[static_cast<std::size_t>(i) * stride_];
       int c = 0;
@@ -69,7 +70,9 @@ void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support
           if (j == i) continue;
           Real dx = xi - ps.pos[2 * j], dy = yi - ps.pos[2 * j + 1];
           dom.wrap_displacement(dx, dy);
-          if (dx * dx + dy * dy < r2max && (!use_groups || visible(gi, ki, ps.group[j], ps.kind[j]))) {
+          bool keep = dx * dx + dy * dy < r2max;
+          if constexpr (UseGroups) keep = keep && visible(gi, ki, ps.group[j], ps.kind[j]);
+          if (keep) {
             if (c < stride_) out[c] = j;
             ++c;
           }
@@ -81,6 +84,14 @@ void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support
     if (overflow <= stride_) break;
     stride_ = static_cast<int>(overflow * 1.25) + 4;  // grow and rebuild: rare
   }
+}
+
+void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support, bool use_groups) {
+  // Two compiled loops: a scene without groups does not pay for the visibility test.
+  if (use_groups)
+    build_impl<true>(ps, grid, support);
+  else
+    build_impl<false>(ps, grid, support);
 }
 
 double NeighborList::mean_count() const {

@@ -142,21 +142,25 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
         gyx += (uby - uya) * wx;
         gyy += (uby - uya) * wy;
       }
-      if (kb == fluid || kb >= buffer_kind) {
+      // Inter-particle viscosity of a fluid-like pair (the phase's own mu in a one-phase scene).
+      const auto mu_pair = [&]() {
         Real mu_bar = mua;
         if constexpr (MultiPhase) {
           const Real mub = phases[phase[b]].mu;
           mu_bar = fp.harmonic_viscosity ? terms::harmonic_viscosity(mua, mub)
                                          : terms::mean_viscosity(rhoa, rho[b], mua, mub);
         }
-        // An open-boundary buffer particle is a fluid particle whose velocity is prescribed
-        // (its ghost velocity).
-        const bool buffer = kb != fluid;
-        const Real ubx = buffer ? ghost[2 * b] : vel[2 * b], uby = buffer ? ghost[2 * b + 1] : vel[2 * b + 1];
-        viscosity(Vb, mu_bar, fp.eta2, dW_r, dx, dy, uxa - ubx, uya - uby, fx, fy);
+        return mu_bar;
+      };
+      // Separate branches, so that a fluid pair never loads the ghost velocity.
+      if (kb == fluid) {
+        viscosity(Vb, mu_pair(), fp.eta2, dW_r, dx, dy, uxa - vel[2 * b], uya - vel[2 * b + 1], fx, fy);
       } else if (kb == wall) {
         // No-slip wall: the ghost velocity stands for the wall; the wall takes the fluid's mu.
         viscosity(Vb, mua, fp.eta2, dW_r, dx, dy, uxa - ghost[2 * b], uya - ghost[2 * b + 1], fx, fy);
+      } else if (kb >= buffer_kind) {
+        // Open-boundary buffer particle: a fluid particle whose velocity (its ghost) is prescribed.
+        viscosity(Vb, mu_pair(), fp.eta2, dW_r, dx, dy, uxa - ghost[2 * b], uya - ghost[2 * b + 1], fx, fy);
       }
     }
     ps.acc[2 * a] = fx / rhoa + fp.g.x();      // Eq. 6

@@ -75,6 +75,8 @@ class NeighborList {
   void set_initial_stride(int s) { stride_ = s; }
 
  private:
+  template <bool UseGroups>
+  void build_impl(const Particles& ps, const CellGrid& grid, Real support);
   int stride_ = 0;
   std::vector<Index> count_, index_;
 };
