@@ -45,6 +45,13 @@ void require_shape(const py::array& a, py::ssize_t n, py::ssize_t width, const c
     throw py::value_error(std::string(name) + " must have shape (" + std::to_string(n) +
                           (width == 1 ? ",)" : ", " + std::to_string(width) + ")"));
 }
+// The unit vector of an open boundary's direction, after checking it and the buffer length.
+Vec2 unit_direction(const std::array<double, 2>& d, double length, const std::string& owner) {
+  const double norm = std::hypot(d[0], d[1]);
+  if (!(norm > 0)) throw py::value_error(owner + ".direction must be non-zero");
+  if (!(length > 0)) throw py::value_error(owner + ".length must be > 0");
+  return {d[0] / norm, d[1] / norm};
+}
 }  // namespace
 
 void bind_solver(py::module_& m) {
@@ -83,10 +90,7 @@ void bind_solver(py::module_& m) {
              boundary::InflowBuffer b;
              b.group = group;
              b.origin = {origin[0], origin[1]};
-             const double norm = std::hypot(direction[0], direction[1]);
-             if (!(norm > 0)) throw py::value_error("InflowBuffer.direction must be non-zero");
-             if (!(length > 0)) throw py::value_error("InflowBuffer.length must be > 0");
-             b.direction = {direction[0] / norm, direction[1] / norm};
+             b.direction = unit_direction(direction, length, "InflowBuffer");
              b.length = length;
              return b;
            }),
@@ -99,10 +103,7 @@ void bind_solver(py::module_& m) {
              boundary::Outlet o;
              o.enabled = true;
              o.origin = {origin[0], origin[1]};
-             const double norm = std::hypot(direction[0], direction[1]);
-             if (!(norm > 0)) throw py::value_error("Outlet.direction must be non-zero");
-             if (!(length > 0)) throw py::value_error("Outlet.length must be > 0");
-             o.direction = {direction[0] / norm, direction[1] / norm};
+             o.direction = unit_direction(direction, length, "Outlet");
              o.length = length;
              o.min_speed = min_speed;
              return o;
