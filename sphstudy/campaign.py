@@ -173,14 +173,27 @@ def find_workflow(workflow_dir: str | os.PathLike | None = None) -> Path:
     )
 
 
+def job_command() -> str:
+    """The shell command with which workflow jobs run sphstudy: this interpreter, ``-P -m sphstudy.cli``.
+
+    ``-P`` keeps the working directory off ``sys.path``.  Jobs run in the campaign's folder, which is
+    usually the root of a checkout: without it, ``python -m`` would import the checkout's source
+    folder ``sphstudy/`` (which holds no compiled ``_core``) instead of the installed package.
+    """
+    return f"{shlex.quote(sys.executable)} -P -m sphstudy.cli"
+
+
 def child_environment() -> dict:
     """The environment for snakemake and its jobs: they must import this very sphstudy.
 
     A development checkout is importable only from its own folder; put it on PYTHONPATH so jobs
     started elsewhere (another working directory, a SLURM node) see the same package.  An
-    installed package is left to the interpreter's own search path.
+    installed package is left to the interpreter's own search path.  ``PYTHONSAFEPATH`` keeps the
+    working directory off ``sys.path`` in every Python that snakemake starts (its jobs, SLURM's
+    job steps), for the reason given in :func:`job_command`.
     """
     environment = dict(os.environ)
+    environment["PYTHONSAFEPATH"] = "1"
     root = str(Path(__file__).resolve().parent.parent)
     installed = {str(Path(p).resolve()) for p in site.getsitepackages() + [site.getusersitepackages()]}
     if root not in installed:
@@ -198,7 +211,7 @@ def snakemake_command(args, workflow: Path) -> tuple[list[str], list[str] | None
         config.append(f"accuracy_sweep={args.accuracy_sweep}")
     config += args.set
     # --config takes every word up to the next option: keep targets before it, options after.
-    base = [sys.executable, "-m", "snakemake", rule, "--snakefile", str(workflow / "Snakefile"),
+    base = [sys.executable, "-P", "-m", "snakemake", rule, "--snakefile", str(workflow / "Snakefile"),
             "--directory", str(Path.cwd()), "--config", *config]
     if args.profile is not None:
         profile = Path(args.profile)

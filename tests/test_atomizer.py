@@ -35,7 +35,7 @@ SHORT = 0.1e-3  # [s] simulated time of the short runs
 def _cli(*args, check=True, **kw):
     # From a neutral folder, with the package this test imported: a checkout's own sphstudy/
     # folder (no compiled core in a fresh clone) must not shadow the installed package.
-    return subprocess.run([sys.executable, "-m", "sphstudy.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-P", "-m", "sphstudy.cli", *args], capture_output=True, text=True,
                           check=check, cwd=tempfile.gettempdir(), env=child_environment(), **kw)
 
 
@@ -159,7 +159,7 @@ def test_resume_equals_uninterrupted(tmp_path, short_runs):
     # Kill a run (SIGKILL, no clean-up) after its first checkpoint, resume it, and compare
     # with the uninterrupted run of the fixture: every sample equal, none lost or repeated.
     out, _ = short_runs
-    cmd = [sys.executable, "-m", "sphstudy.cli", "run", "AL2M5", "--preset", "smoke", "--t-end", str(SHORT),
+    cmd = [sys.executable, "-P", "-m", "sphstudy.cli", "run", "AL2M5", "--preset", "smoke", "--t-end", str(SHORT),
            "--out", str(tmp_path), "--no-progress", "--checkpoint-every", "0.3", "--snapshot-rate", "20000"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tempfile.gettempdir(),
                             env=child_environment())

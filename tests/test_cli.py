@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -46,8 +47,17 @@ def test_bad_input_exits_2_with_a_message(capsys, argv, message):
     assert message in capsys.readouterr().err
 
 
-def test_console_script_is_installed():
-    out = subprocess.run([sys.executable, "-m", "sphstudy.cli", "--help"], capture_output=True, text=True)
+def test_console_script_runs_from_the_repository_root():
+    # The `sphstudy` script that pip installs beside this interpreter is what users type; run it
+    # from the checkout's root, where the source folder sphstudy/ (no compiled core) sits beside it.
+    script = Path(sys.executable).with_name("sphstudy")
+    assert script.is_file(), f"no console script at {script}: is the package installed in this environment?"
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run([str(script), "validate", "couette", "--n", "8", "--json", "--threads", "1"],
+                         capture_output=True, text=True, cwd=root, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert json.loads(out.stdout)["name"] == "couette"
+    out = subprocess.run([str(script), "--help"], capture_output=True, text=True, cwd=root, timeout=60)
     assert out.returncode == 0 and "validate" in out.stdout and "analyze" in out.stdout
 
 

@@ -10,18 +10,32 @@ ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 
 
+def ci_commands() -> list[str]:
+    """The commands .ci/run executes: its lines without comments, blanks or continuation breaks."""
+    text = (ROOT / ".ci" / "run").read_text().replace("\\\n", " ")
+    lines = (line.split(" #", 1)[0].strip() for line in text.splitlines())
+    return [line for line in lines if line and not line.startswith("#")]
+
+
 def test_quickstart_is_what_ci_runs():
-    # CI installs exactly as the quickstart does and runs its test command; the main job (the
-    # hour-long demo campaign) is exercised by tests/test_workflow.py on smoke cases instead.
+    # CI installs exactly as the quickstart does, runs the main job with the same entry point from
+    # the clone's root on the short configuration, then the test command.  Commands are compared
+    # whole, on lines that execute (a commented-out line does not count), and in that order.
     block = re.search(r"## Quickstart.*?```bash\n(.*?)```", README, re.S).group(1).strip().splitlines()
     assert len(block) == 2, "the quickstart is two commands"
-    ci = (ROOT / ".ci" / "run").read_text()
     install, run = block[0].split(" && ")
-    assert install in ci and block[1] in ci
     assert run == "sphstudy campaign"
+    commands = ci_commands()
+    assert install in commands and block[1] in commands
+    short = "sphstudy campaign --preset smoke --cases PL4,AL2M4"
+    assert short in commands and f"`{short}`" in README
+    assert commands.index(install) < commands.index(short) < commands.index(block[1])
+    assert not any(line.startswith("cd ") for line in commands[commands.index(install):]), \
+        "the main job must run from the clone's root, as the README's does"
     from sphstudy.cli import build_parser
 
     assert build_parser().parse_args(run.split()[1:]).command == "campaign"
+    assert build_parser().parse_args(short.split()[1:]).command == "campaign"
 
 
 def test_analysis_worked_example(tmp_path, monkeypatch, capsys):

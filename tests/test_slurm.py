@@ -164,7 +164,7 @@ def slurm_cluster(tmp_path_factory):
 
 def test_two_smoke_cases_run_through_the_slurm_executor(slurm_cluster, tmp_path):
     environment = slurm_cluster
-    command = [sys.executable, "-m", "sphstudy.campaign", "--workflow-dir", str(WORKFLOW), "--profile", "slurm",
+    command = [sys.executable, "-P", "-m", "sphstudy.campaign", "--workflow-dir", str(WORKFLOW), "--profile", "slurm",
                "--preset", "smoke", "--cases", ",".join(SLURM_CASES), "--target", "table3",
                # the test cluster has no accounts: say so rather than let the plugin guess one
                "--snakemake-arg=--slurm-no-account"]

@@ -9,6 +9,7 @@ import csv
 import importlib.util
 import json
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -18,24 +19,39 @@ import numpy as np
 import pytest
 import yaml
 
-from sphstudy.campaign import child_environment
+from sphstudy.campaign import child_environment, job_command
 from sphstudy.cases.table import CASES
 
-WORKFLOW = Path(__file__).resolve().parents[1] / "workflow"
+ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW = ROOT / "workflow"
 # One case per nozzle, both with liquid: they make Table 3 and both panels of Fig. 8.
 SMOKE_CASES = ("PL4", "AL2M4")
 
 
 def campaign(*argv, cwd: Path, workflow: Path = WORKFLOW) -> subprocess.CompletedProcess:
     """`sphstudy campaign ...` (through the module, so the test does not depend on PATH)."""
-    return subprocess.run([sys.executable, "-m", "sphstudy.campaign", "--workflow-dir", str(workflow), *argv],
+    return subprocess.run([sys.executable, "-P", "-m", "sphstudy.campaign", "--workflow-dir", str(workflow), *argv],
                           cwd=cwd, env=child_environment(), capture_output=True, text=True, timeout=900)
 
 
 def snakemake(*argv, cwd: Path, workflow: Path = WORKFLOW) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(workflow / "Snakefile"),
+    return subprocess.run([sys.executable, "-P", "-m", "snakemake", "--snakefile", str(workflow / "Snakefile"),
                            "--cores", "1", *argv], cwd=cwd, env=child_environment(), capture_output=True,
                           text=True, timeout=300)
+
+
+def test_job_command_imports_the_installed_package_from_the_repository_root():
+    # `sphstudy campaign` runs its jobs in the folder it was started from, which for the README's
+    # quickstart is the root of a clone.  That folder's sphstudy/ is the source, with no compiled
+    # _core: a job command that lets the working directory onto sys.path (plain `python -m`)
+    # imports it and stops with "cannot import name '_core'".  `validate` needs the core.  The
+    # command must hold by itself, without the PYTHONSAFEPATH that child_environment adds too.
+    environment = {k: v for k, v in child_environment().items() if k != "PYTHONSAFEPATH"}
+    out = subprocess.run([*shlex.split(job_command()), "validate", "poiseuille", "--n", "8", "--json"],
+                         cwd=ROOT, env=environment, capture_output=True, text=True, timeout=120)
+    assert "ImportError" not in out.stderr, out.stderr[-2000:]
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert json.loads(out.stdout)["name"] == "poiseuille"
 
 
 def job_counts(output: str) -> dict[str, int]:

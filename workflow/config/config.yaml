@@ -26,8 +26,8 @@ resources:
   quick: {threads: null, mem_mb: 8000, runtime_min: 720}
   paper: {threads: null, mem_mb: 32000, runtime_min: 4320}
 
-# Command that runs sphstudy; null: this Python's `python -m sphstudy.cli`, so that jobs use the
-# very package the workflow was started with.
+# Command that runs sphstudy; null: this Python's `python -P -m sphstudy.cli`, so that jobs use the
+# very package the workflow was started with, whatever the working directory (sphstudy.campaign.job_command).
 sphstudy_command: null
 
 # The accuracy study: `sphstudy validate CASE --n N --kernel K` over a sweep.  `sweep` picks one

@@ -5,12 +5,11 @@
 # the same check `sphstudy campaign` makes).
 
 import os
-import shlex
 import sys
 from pathlib import Path
 
 import sphstudy.analysis
-from sphstudy.campaign import check_config
+from sphstudy.campaign import check_config, job_command
 from sphstudy.cases.registry import VALIDATION_CASES
 from sphstudy.cases.table import CASES
 from sphstudy.config import KERNELS
@@ -30,7 +29,7 @@ SELECTED = CAMPAIGN["cases"]
 # The command that runs sphstudy reaches the jobs through the environment, not through params or
 # the rule's code: snakemake reruns a job whose params or code change, and moving to another
 # virtual environment must not rerun every simulation.  Jobs (local or on SLURM) inherit it.
-os.environ["SPHSTUDY"] = config.get("sphstudy_command") or f"{shlex.quote(sys.executable)} -m sphstudy.cli"
+os.environ["SPHSTUDY"] = config.get("sphstudy_command") or job_command()
 
 # The case groups of the paper's comparisons, in Table 2 order.
 GAS_ONLY = [name for name in SELECTED if CASES[name].liquid is None]
