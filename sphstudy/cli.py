@@ -188,7 +188,7 @@ def _cmd_run(args) -> int:
                                         inflow_turbulence=args.inflow_turbulence)
         if args.frame_rate is None and p.frame_rate > p.sample_rate:
             p = p.replace(frame_rate=p.sample_rate)
-        run = AtomizerRun(args.case, p, Path(args.out), progress=not args.no_progress)
+        run = AtomizerRun(args.case, p, Path(args.out), progress=not args.no_progress, scheme=args.scheme)
         record = run.run(resume=args.resume)
     except RunError as exc:
         print(f"sphstudy run: error: {exc}", file=sys.stderr)
@@ -261,6 +261,11 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("case", help="one of: " + ", ".join(CASES))
     r.add_argument("--preset", default="smoke", choices=list(PRESETS),
                    help="resolution and duration (default smoke; see the README)")
+    from .atomizer.schemes import DEFAULT_SCHEME, SCHEMES
+
+    r.add_argument("--scheme", default=DEFAULT_SCHEME, choices=list(SCHEMES),
+                   help=f"open-flow scheme: 'paper' (constant-pressure outlet, impulsive start) or 'quiet' "
+                   f"(non-reflecting outlet, inflow ramp); default {DEFAULT_SCHEME} (sphstudy/atomizer/schemes.py)")
     r.add_argument("--out", default="results/runs", help="output folder (default results/runs)")
     r.add_argument("--resume", action="store_true", help="continue from OUT/CASE.checkpoint.npz if it exists")
     r.add_argument("--dx", type=_positive_float, help="override: particle spacing [m]")
@@ -282,6 +287,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_campaign_parser(sub)
 
     sub.add_parser("analyze", help="analyse a probe file (see `sphstudy analyze --help`)", add_help=False)
+    sub.add_parser("gas-quality", help="noise, drain and pressure of a run's gas (see `sphstudy gas-quality --help`)",
+                   add_help=False)
     return parser
 
 
@@ -289,6 +296,10 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] == "analyze":
         return _cmd_analyze(argv[1:])
+    if argv and argv[0] == "gas-quality":
+        from .atomizer.gas_quality import main as gas_quality_main
+
+        return gas_quality_main(argv[1:])
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -101,9 +101,10 @@ class Numerics:
         _check_range("Numerics", "support_over_dx", self.support_over_dx, 1.5, 6.0)
         _check_range("Numerics", "eta_over_h", self.eta_over_h, 0.0, 1.0)
         _check_range("Numerics", "viscous_K", self.viscous_K, 0.0, None, lo_open=True)
-        # Up to 2: beyond the explicit stability limits on purpose, for `sphstudy stress`.
+        # Up to 10: far beyond the explicit stability limits on purpose, so that `sphstudy stress`
+        # and the blow-up test can find where runs fail.
         for name in ("cfl_acoustic", "cfl_viscous", "cfl_force", "cfl_capillary"):
-            _check_range("Numerics", name, getattr(self, name), 0.0, 2.0, lo_open=True)
+            _check_range("Numerics", name, getattr(self, name), 0.0, 10.0, lo_open=True)
         _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
         _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
         _check_range("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)
@@ -158,14 +159,27 @@ class InflowSpec:
 
 @dataclass(frozen=True)
 class OutletSpec:
-    """A constant-pressure (p_back) outlet: fluid crossing the plane through ``origin`` [m]
-    along ``direction`` becomes Kind "outflow" and is removed ``length`` [m] beyond it; its
-    outward speed is at least ``min_speed`` [m/s]."""
+    """An outlet: fluid crossing the plane through ``origin`` [m] along ``direction`` becomes
+    Kind "outflow" and is removed ``length`` [m] beyond it.
+
+    ``characteristic`` False: the paper's constant-pressure (p_back) outlet, outflow particles
+    frozen at their outward speed, at least ``min_speed`` [m/s]. True: a non-reflecting,
+    bidirectional outlet whose buffer takes the outgoing characteristic of the fluid beside it,
+    with the mean outward speed relaxed over ``relax_time`` [s] (cpp/.../open_boundaries.hpp).
+    """
 
     origin: tuple[float, float]
     direction: tuple[float, float]
     length: float
     min_speed: float = 0.0
+    characteristic: bool = False
+    relax_time: float = 0.0
+
+    def __post_init__(self) -> None:
+        _check_range("OutletSpec", "length", self.length, 0.0, None, lo_open=True, unit="m")
+        _check_range("OutletSpec", "min_speed", self.min_speed, 0.0, None, unit="m/s")
+        if self.characteristic:
+            _check_range("OutletSpec", "relax_time", self.relax_time, 0.0, None, lo_open=True, unit="s")
 
 
 @dataclass(frozen=True)

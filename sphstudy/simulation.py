@@ -49,7 +49,7 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     if ob.outlet is not None:
         o = ob.outlet
         p.outlet = _core.Outlet(tuple(map(float, o.origin)), tuple(map(float, o.direction)), float(o.length),
-                                float(o.min_speed))
+                                float(o.min_speed), bool(o.characteristic), float(o.relax_time))
     p.release_x = float(ob.release_x)
     p.remove_escaped = ob.outlet is not None
     return p
@@ -139,7 +139,7 @@ class Simulation:
         out.update(time=s.time, steps=s.steps, list_builds=s.list_builds, last_reorder_step=s.last_reorder_step,
                    travel_since_build=s.travel_since_build, positions_at_build=s.positions_at_build,
                    mass_in=np.array(s.mass_in), mass_out=np.array(s.mass_out), mass_lost=np.array(s.mass_lost),
-                   next_id=s.next_id)
+                   next_id=s.next_id, outlet_mean_speed=s.outlet_mean_speed)
         return out
 
     def _restore(self, state: dict) -> None:
@@ -156,6 +156,7 @@ class Simulation:
                   np.ascontiguousarray(state["positions_at_build"], dtype=np.float64),
                   [float(v) for v in state["mass_in"]], [float(v) for v in state["mass_out"]],
                   [float(v) for v in state["mass_lost"]], int(state["next_id"]))
+        s.outlet_mean_speed = float(state.get("outlet_mean_speed", 0.0))
 
     # --- sampling and bookkeeping ---------------------------------------------------------
     def sample(self, points: np.ndarray, liquid_phase: int = -1) -> np.ndarray:

@@ -217,10 +217,15 @@ def test_bad_input_exits_2_before_running(args, message):
 def test_blow_up_stops_with_step_particle_field_and_keeps_samples(tmp_path):
     from sphstudy.simulation import NumericalBlowUp
 
-    # 100 m/s is above the slots' initial centre speed (8/7 U_g = 94 m/s) and below the start-up
-    # overshoot of the jets (110-130 m/s within 0.2 ms at this resolution, measured).
-    numerics = dataclasses.replace(ATOMIZER_NUMERICS, max_speed=100.0)
-    run = AtomizerRun("PG6", preset("smoke"), tmp_path, progress=False, numerics=numerics)
+    # Provoked on purpose: time-step factors of 8, 32 times the defaults and far beyond the
+    # explicit scheme's stability limit, with the paper's impulsive start (the quiet scheme's
+    # inflow ramp would cap the step at its update interval) and the sample clock at 20 kHz, so
+    # that dt reaches about 9 us: a gas particle exceeds 10 U_g within a few steps (step 3 at
+    # 15 us, measured). The blow-up limit is lowered to 10 U_g from its default of 10 c.
+    numerics = dataclasses.replace(ATOMIZER_NUMERICS, cfl_acoustic=8.0, cfl_force=8.0, cfl_viscous=8.0,
+                                   max_speed=10 * CASES["PG6"].U_gas)
+    run = AtomizerRun("PG6", preset("smoke").replace(sample_rate=20e3, frame_rate=20e3), tmp_path, progress=False,
+                      numerics=numerics, scheme="paper")
     with pytest.raises(NumericalBlowUp, match=r"step \d+, t = .* particle \d+ .* field 'velocity'"):
         run.run()
     with xr.open_dataset(tmp_path / "PG6.partial.nc") as ds:

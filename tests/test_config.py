@@ -49,8 +49,8 @@ def test_numerics_unknown_kernel():
 
 
 def test_numerics_cfl_range():
-    with pytest.raises(ValueError, match=r"cfl_acoustic = 2.5 is out of range: allowed \(0, 2\]"):
-        Numerics(cfl_acoustic=2.5)
+    with pytest.raises(ValueError, match=r"cfl_acoustic = 10.5 is out of range: allowed \(0, 10\]"):
+        Numerics(cfl_acoustic=10.5)
 
 
 def test_wrong_array_shape(scene):

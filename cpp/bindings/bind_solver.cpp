@@ -99,16 +99,20 @@ void bind_solver(py::module_& m) {
       .def_readonly("length", &boundary::InflowBuffer::length);
 
   py::class_<boundary::Outlet>(m, "Outlet")
-      .def(py::init([](std::array<double, 2> origin, std::array<double, 2> direction, double length, double min_speed) {
+      .def(py::init([](std::array<double, 2> origin, std::array<double, 2> direction, double length, double min_speed,
+                       bool characteristic, double relax_time) {
              boundary::Outlet o;
              o.enabled = true;
              o.origin = {origin[0], origin[1]};
              o.direction = unit_direction(direction, length, "Outlet");
              o.length = length;
              o.min_speed = min_speed;
+             o.characteristic = characteristic;
+             o.relax_time = relax_time;
              return o;
            }),
-           py::arg("origin"), py::arg("direction"), py::arg("length"), py::arg("min_speed") = 0.0);
+           py::arg("origin"), py::arg("direction"), py::arg("length"), py::arg("min_speed") = 0.0,
+           py::arg("characteristic") = false, py::arg("relax_time") = 0.0);
 
   py::class_<SolverParams>(m, "SolverParams")
       .def(py::init<>())
@@ -281,6 +285,8 @@ void bind_solver(py::module_& m) {
            py::arg("travel_since_build"), py::arg("positions_at_build").noconvert(), py::arg("mass_in"),
            py::arg("mass_out"), py::arg("mass_lost"), py::arg("next_id"),
            "Resumes from a checkpoint: call after loading every particle field.")
+      .def_property("outlet_mean_speed", &Solver::outlet_mean_speed, &Solver::set_outlet_mean_speed,
+                    "Mean outward speed of the fluid at a characteristic outlet [m/s] (checkpointed state).")
       .def_property_readonly("list_stale", [](const Solver& s) { return !std::isfinite(s.travel_since_build()); });
 
   bind_field_view(solver, "pos", &Particles::pos, 2, "(n, 2) positions [m]");

@@ -58,6 +58,16 @@ bool update_open_boundaries(Particles& ps, const OpenBoundaryParams& ob, const s
       if (out.enabled && along(ps, i, out.origin, out.direction) > 0) {
         ps.kind[i] = outflow;
         mass.out[ps.phase[i]] += ps.mass[i];
+        if (out.characteristic) {
+          // Its pressure and velocity come from the fluid beside it at every step
+          // (update_walls_adami2012); until then, the normal part of its own velocity.
+          const Real un = ps.vel[2 * i] * out.direction.x() + ps.vel[2 * i + 1] * out.direction.y();
+          ps.vel[2 * i] = ps.wall_vel[2 * i] = un * out.direction.x();
+          ps.vel[2 * i + 1] = ps.wall_vel[2 * i + 1] = un * out.direction.y();
+          ps.acc[2 * i] = ps.acc[2 * i + 1] = 0.0;
+          changed = true;
+          continue;
+        }
         // Frozen at its outward component only: a tangential one would carry the particle
         // through the side walls while it crosses the buffer.
         const Real un = std::max(out.min_speed, ps.vel[2 * i] * out.direction.x() + ps.vel[2 * i + 1] * out.direction.y());
@@ -72,6 +82,11 @@ bool update_open_boundaries(Particles& ps, const OpenBoundaryParams& ob, const s
         ps.group[i] = 0;
         changed = true;
       }
+    } else if (k == outflow && out.characteristic && along(ps, i, out.origin, out.direction) < 0) {
+      // Back across the outlet plane (the outlet is bidirectional): fluid again.
+      ps.kind[i] = fluid;
+      mass.out[ps.phase[i]] -= ps.mass[i];
+      changed = true;
     } else if (k == outflow && along(ps, i, out.origin, out.direction) > out.length) {
       if (remove.empty()) remove.assign(n, 0);
       remove[i] = 1;

@@ -58,6 +58,13 @@ Solver::Solver(SolverParams params, std::vector<Phase> phases) : params_(params)
     for (const auto& ph : phases_) rho_sigma_ += ph.rho0;
     rho_sigma_ /= phases_.size();
   }
+  const boundary::Outlet& outlet = params_.open_boundaries.outlet;
+  if (outlet.enabled && outlet.characteristic) {
+    if (!(outlet.relax_time > 0)) throw std::invalid_argument("a characteristic outlet needs relax_time > 0");
+    outlet_.normal = outlet.direction;
+    outlet_.p_mean = params_.p_back;
+    for (const auto& ph : phases_) outlet_.impedance.push_back(ph.rho0 * ph.c);
+  }
   // Start the list stride at 1.4x the lattice neighbour count pi (R/dx)^2.
   const Real r_list = params_.support_over_dx + params_.neighbor_skin;
   nl_.set_initial_stride(static_cast<int>(1.25 * M_PI * r_list * r_list) + 8);
@@ -138,8 +145,9 @@ void Solver::compute_state(const Kernel& kernel) {
   }
   double t1 = omp_get_wtime();
   timers_.density += t1 - t0;
+  const bool characteristic = params_.open_boundaries.outlet.enabled && params_.open_boundaries.outlet.characteristic;
   boundary::update_walls_adami2012(ps_, nl_, params_.domain, kernel, params_.body_force, params_.p_back,
-                                   ghost_vel_);
+                                   ghost_vel_, characteristic ? &outlet_ : nullptr);
   t0 = omp_get_wtime();
   timers_.walls += t0 - t1;
   if (params_.viscosity == ViscosityKind::Macia2011)
@@ -190,7 +198,10 @@ void Solver::apply_shifting(Real dt) {
   Real shift_max = 0;
 #pragma omp parallel for schedule(static) reduction(max : shift_max)
   for (Index i = 0; i < n; ++i) {
-    if (!ps_.is_fluid(i)) continue;
+    // Only the open fluid (visibility group 0) is shifted: the fluid of a duct sees part of its
+    // surroundings (walls thinner than the support, another duct's flow), so its residue grad C
+    // measures that cut, not disorder (shifting it blew up the gas slot of PL6 at 0.93 ms).
+    if (!ps_.is_fluid(i) || ps_.group[i] != 0) continue;
     const Real* g = &grad_c_[6 * static_cast<std::size_t>(i)];
     Real sx = -scale * g[0], sy = -scale * g[1];
     const Real len = std::hypot(sx, sy);
@@ -204,6 +215,18 @@ void Solver::apply_shifting(Real dt) {
     dom.wrap_position(ps_.pos[2 * i], ps_.pos[2 * i + 1]);
   }
   travel_since_build_ += shift_max;
+}
+
+void Solver::relax_outlet_mean_speed(Real dt) {
+  const boundary::Outlet& outlet = params_.open_boundaries.outlet;
+  if (!outlet.enabled || !outlet.characteristic) return;
+  // Serial, in index order: the mean must not depend on the thread count.
+  Real sum = 0;
+  long count = 0;
+  for (Real u : outlet_.fluid_speed)
+    if (!std::isnan(u)) { sum += u; ++count; }
+  if (count == 0) return;
+  outlet_.u_mean += std::min<Real>(1.0, dt / outlet.relax_time) * (sum / count - outlet_.u_mean);
 }
 
 void Solver::initialize() {
@@ -286,6 +309,7 @@ void Solver::step_with(const Kernel& kernel, Real dt_cap) {
     ps_.vel[2 * i + 1] += 0.5 * dt * ps_.acc[2 * i + 1];
   }
   check_finite_and_bounded();
+  relax_outlet_mean_speed(dt);
   // Shift after the step: the next step's neighbour search and density see the new positions.
   if (params_.shifting > 0) apply_shifting(dt);
   update_time_step();

@@ -29,6 +29,10 @@ from .inflow_turbulence import InflowTurbulence
 from .presets import Preset
 from .recorder import Recorder
 from .scene import AtomizerScene, build_atomizer_scene, inflow_velocity
+from .schemes import DEFAULT_SCHEME, ramp_factor, scheme as named_scheme
+
+#: Least number of inflow updates over the ramp (see AtomizerRun.__init__).
+RAMP_UPDATES = 200
 from .snapshot import write_snapshot_png
 
 
@@ -58,13 +62,19 @@ def check_output_dir(out: Path) -> None:
 class AtomizerRun:
     """One case at one preset, with its recorder, clock and checkpoints."""
 
-    def __init__(self, case: str, preset: Preset, out: Path, progress: bool = True, numerics=None):
+    def __init__(self, case: str, preset: Preset, out: Path, progress: bool = True, numerics=None,
+                 scheme: str = DEFAULT_SCHEME):
         if case not in CASES:
             raise RunError(f"unknown case {case!r}: allowed {', '.join(CASES)}")
         preset.validate()
         self.case, self.preset, self.out = case, preset, Path(out)
         self.progress = progress
-        self.built: AtomizerScene = build_atomizer_scene(case, preset.dx, numerics=numerics)
+        try:
+            sch = named_scheme(scheme)
+        except ValueError as exc:
+            raise RunError(f"--scheme: {exc}") from None
+        self.built: AtomizerScene = build_atomizer_scene(case, preset.dx, numerics=numerics, scheme=sch)
+        self.ramp_time = self.built.ramp_time
         c = self.built.case
         self.is_liquid_case = c.liquid is not None
         nz = NOZZLES[c.nozzle]
@@ -81,8 +91,12 @@ class AtomizerRun:
                     self.turbulence[g] = InflowTurbulence(g, preset.inflow_turbulence, duct.width,
                                                           self.built.centre_velocity[g])
         f_max = max((t.f_max for t in self.turbulence.values()), default=0.0)
-        # Inflow updates at least 8 times per period of the fastest inflow mode.
+        # Inflow updates at least 8 times per period of the fastest inflow mode, and during the
+        # ramp at least RAMP_UPDATES times over it: each update is a small impulsive change of the
+        # inflow speed, 1 / RAMP_UPDATES of it at most, with a pulse of rho c dU / 2.
         self.substeps = max(1, int(math.ceil(8 * f_max / preset.sample_rate))) if f_max else 1
+        self.ramp_substeps = (max(self.substeps, int(math.ceil(RAMP_UPDATES / (self.ramp_time * preset.sample_rate))))
+                              if self.ramp_time > 0 else self.substeps)
         self.snapshots = []
         self.paths = {k: self.out / f"{case}{suffix}" for k, suffix in (
             ("nc", ".nc"), ("json", ".json"), ("png", ".png"), ("particles", "_particles.nc"),
@@ -91,7 +105,8 @@ class AtomizerRun:
     # --- identity of a run, to refuse a checkpoint of another one -------------------------
     def fingerprint(self) -> str:
         params = {"case": self.case, "preset": dataclasses.asdict(self.preset), "version": __version__,
-                  "numerics": dataclasses.asdict(self.built.scene.numerics)}
+                  "numerics": dataclasses.asdict(self.built.scene.numerics),
+                  "scheme": dataclasses.asdict(self.built.scheme)}
         params["preset"].pop("threads")
         params["preset"].pop("checkpoint_interval")
         return hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()[:16]
@@ -107,6 +122,7 @@ class AtomizerRun:
             "dx_m": s.dx, "t_end_s": self.preset.t_end, "sample_rate_hz": self.preset.sample_rate,
             "frame_rate_hz": self.preset.sample_rate / self.frame_every,
             "p_back_pa": s.p_back, "inflow_turbulence": self.preset.inflow_turbulence,
+            "scheme": self.built.scheme.name, "inflow_ramp_s": self.ramp_time,
             "mode_experiment": c.mode_experiment or "", "mode_paper_simulation": c.mode_paper_simulation or "",
             "parameters_json": json.dumps({"preset": dataclasses.asdict(self.preset),
                                            "numerics": dataclasses.asdict(s.numerics),
@@ -117,20 +133,27 @@ class AtomizerRun:
 
     # --- inflow ---------------------------------------------------------------------------
     def set_inflow(self, sim, t: float) -> None:
-        if not self.turbulence:
+        """The buffers' velocity at time t: the profile, times the ramp, plus the turbulence."""
+        ramping = self.ramp_time > 0 and t <= self.ramp_time
+        if not self.turbulence and not ramping:
             return
+        ramp = ramp_factor(t, self.ramp_time)
         kind, group = sim.kind, sim.group
         wall_vel, pos = sim.wall_velocity, sim.positions
-        for g, turb in self.turbulence.items():
+        groups = self.built.duct_of_group if ramping else self.turbulence
+        for g in groups:
             sel = np.flatnonzero((kind == KIND_CODES["inflow"]) & (group == g))
             if sel.size == 0:
                 continue
             duct = self.built.duct_of_group[g]
             _, n = duct.local(pos[sel])
-            base = inflow_velocity(duct, n, self.built.centre_velocity[g])
-            along, across = turb.factors(t, n)
-            u_c = self.built.centre_velocity[g] * duct.velocity_shape(n)
-            wall_vel[sel] = base + np.outer(u_c * along, duct.direction) + np.outer(u_c * across, duct.normal)
+            u = inflow_velocity(duct, n, self.built.centre_velocity[g])
+            turb = self.turbulence.get(g)
+            if turb is not None:
+                along, across = turb.factors(t, n)
+                u_c = self.built.centre_velocity[g] * duct.velocity_shape(n)
+                u = u + np.outer(u_c * along, duct.direction) + np.outer(u_c * across, duct.normal)
+            wall_vel[sel] = ramp * u
 
     # --- checkpoints ----------------------------------------------------------------------
     def save_checkpoint(self, sim, next_sample: int) -> None:
@@ -203,9 +226,10 @@ class AtomizerRun:
             for k in range(k0, self.n_samples):
                 if k > 0:
                     t_prev = (k - 1) / rate
-                    for j in range(1, self.substeps + 1):
+                    substeps = self.ramp_substeps if t_prev < self.ramp_time else self.substeps
+                    for j in range(1, substeps + 1):
                         self.set_inflow(sim, sim.time)
-                        sim.advance_to(t_prev + j / (rate * self.substeps))
+                        sim.advance_to(t_prev + j / (rate * substeps))
                 self.recorder.sample(sim, frame=(k % self.frame_every == 0))
                 if self.snapshot_every and k % self.snapshot_every == 0:
                     self.snapshots.append(self._snapshot(sim))

@@ -12,6 +12,7 @@ Duct fluid joins the cavity's group when it leaves the nozzle (x > 0).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -22,16 +23,12 @@ from ..cases.fluids import gas_phase, liquid_phase
 from ..cases.table import FLUIDS, NOZZLES, Case, case as table_case
 from ..config import KIND_CODES, InflowSpec, Numerics, OpenBoundaries, OutletSpec, Scene, SliceTerms
 from .nozzle import HOOP_LENGTH_DIAMETERS, Duct, NozzleGeometry, nozzle_geometry
+from .schemes import ATOMIZER_NUMERICS, DEFAULT_SCHEME, Scheme, scheme as named_scheme  # noqa: F401 (re-export)
 
 #: p_back / (rho_g U_g^2): the background pressure keeps the gas pressure positive where the
 #: jet's dynamic pressure lowers it (tensile instability), and no larger, because p_back times
 #: the kernel's zeroth-order error is a spurious force on the light gas.
 P_BACK_OVER_DYNAMIC = 1.0
-#: The paper's numerics, with its plain pressure sum across the interface (Eq. 7): in this
-#: scene the density-weighted (Hu & Adams) pair pressure, the default of the validation cases,
-#: grows the gas beside the liquid at the nozzle lip from rest to 80 m/s in 0.1 ms (smoke
-#: resolution, gas at rest: measured), while the plain sum keeps it below 1.2 m/s.
-ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
 #: Least outward speed of outflow particles, as a fraction of the entrainment velocity.
 OUTLET_MIN_SPEED_RATIO = 0.1
 #: Length of the liquid jet already out of the nozzle at t = 0, in D_l: it spares the start-up
@@ -50,6 +47,12 @@ class AtomizerScene:
     duct_of_group: dict = field(default_factory=dict)  # group -> Duct (inlets, slits included)
     centre_velocity: dict = field(default_factory=dict)  # group -> profile centre value [m/s]
     min_resolution_note: str = ""
+    scheme: Scheme | None = None
+
+    @property
+    def ramp_time(self) -> float:
+        """Duration of the inflow ramp from rest [s] (0: the paper's impulsive start)."""
+        return self.scheme.ramp_crossings * self.scheme.crossing_time(self.geometry.cavity_length)
 
     @property
     def dx(self) -> float:
@@ -126,20 +129,29 @@ def duct_velocity(duct: Duct, points: np.ndarray, centre: float) -> np.ndarray:
 
 
 def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
-                         initial_jet_diameters: float = INITIAL_JET_DIAMETERS) -> AtomizerScene:
-    """The scene of Table 2 case ``name`` at particle spacing ``dx`` [m]."""
+                         initial_jet_diameters: float = INITIAL_JET_DIAMETERS,
+                         scheme: Scheme | str = DEFAULT_SCHEME) -> AtomizerScene:
+    """The scene of Table 2 case ``name`` at particle spacing ``dx`` [m], with the outlet and
+    start of ``scheme`` (schemes.py); ``numerics`` overrides the scheme's.  With an inflow ramp
+    every particle starts at rest (the run ramps the buffers' velocity, AtomizerRun.set_inflow);
+    the buffers' wall velocity holds the final inflow profile."""
+    sch = named_scheme(scheme) if isinstance(scheme, str) else scheme
     c = table_case(name)
     limit = max_dx(c.nozzle)
     if not (isinstance(dx, (int, float)) and math.isfinite(dx) and 0 < dx <= limit):
         raise ValueError(f"dx = {dx!r} m is out of range for the {c.nozzle} nozzle: allowed (0, {limit:g}] m "
                          "(4 particles across D_l and 3 across the gas slot)")
-    numerics = numerics or ATOMIZER_NUMERICS
+    numerics = numerics or sch.numerics
+    at_rest = sch.ramp_crossings > 0
     support = numerics.support_over_dx * dx
     layers = int(math.ceil(numerics.support_over_dx))
     buffer_len = (layers + 1) * dx
     liq = FLUIDS[c.liquid] if c.liquid else None
     geo = nozzle_geometry(c.nozzle, c.U_gas, liq["U"] if liq else None)
     gas = gas_phase()
+    if sch.gas_artificial_viscosity > 0:
+        h_s = support / 3.0 if numerics.kernel == "quintic" else support / 2.0
+        gas = dataclasses.replace(gas, mu=gas.mu + gas.rho0 * sch.gas_artificial_viscosity * gas.c * h_s / 8.0)
     phases = (gas,) if liq is None else (gas, liquid_phase(liq, c.liquid))
     phase_index = {"gas": 0, "liquid": 1}
 
@@ -173,7 +185,7 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
         v = duct_velocity(duct, d["pos"], u_c) * d["inside"][:, None]
         ph = phase_index[duct.phase]
         is_buffer = d["kind"] == KIND_CODES["inflow"]
-        add(d["pos"], v, ph, d["kind"], duct.group, np.where(is_buffer[:, None], v, 0.0))
+        add(d["pos"], 0.0 * v if at_rest else v, ph, d["kind"], duct.group, np.where(is_buffer[:, None], v, 0.0))
         inflows.append(InflowSpec(duct.group, (d["edge_x"], duct.origin[1]), duct.direction, buffer_len))
     for slit in geo.slits:
         box_lo = np.array([-buffer_len, slit.origin[1]])
@@ -181,7 +193,7 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
         p = _global_lattice(box_lo, box_hi, dx)
         p = p[(p[:, 1] > box_lo[1] + 1e-9 * dx) & (p[:, 1] < box_hi[1] - 1e-9 * dx)]
         v = np.tile([slit.bulk_velocity, 0.0], (len(p), 1))
-        add(p, v, 0, KIND_CODES["inflow"], slit.group, v)
+        add(p, 0.0 * v if at_rest else v, 0, KIND_CODES["inflow"], slit.group, v)
         centre[slit.group] = slit.bulk_velocity
         duct_of_group[slit.group] = slit
         inflows.append(InflowSpec(slit.group, tuple(slit.origin), (1.0, 0.0), buffer_len))
@@ -208,7 +220,7 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
         r_l = NOZZLES[c.nozzle]["D_l"] / 2
         jet = (cav[:, 0] < initial_jet_diameters * 2 * r_l) & (np.abs(cav[:, 1]) < r_l)
         cav_phase[jet] = 1
-        cav_vel[jet] = [liq["U"], 0.0]
+        cav_vel[jet] = [0.0 if at_rest else liq["U"], 0.0]
     pos.append(cav)
     vel.append(cav_vel)
     wall_vel.append(cav_wall_vel)
@@ -229,6 +241,11 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
     side = np.abs(walls[:, 1]) >= geo.cavity_half_height(walls[:, 0]) - 1e-12
     add(walls, np.zeros((len(walls), 2)), 0, np.where(side, KIND_CODES["slip_wall"], KIND_CODES["wall"]), 0)
 
+    if sch.outlet == "characteristic":
+        outlet = OutletSpec((x_out, 0.0), (1.0, 0.0), buffer_len, characteristic=True,
+                            relax_time=sch.outlet_relax_crossings * sch.crossing_time(geo.cavity_length))
+    else:
+        outlet = OutletSpec((x_out, 0.0), (1.0, 0.0), buffer_len, min_speed)
     positions = np.concatenate(pos)
     lo = positions.min(axis=0) - 2 * support
     hi = positions.max(axis=0) + 2 * support
@@ -244,6 +261,5 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
         kind=np.concatenate(kind).astype(np.int32), wall_velocity=np.concatenate(wall_vel),
         p_back=p_back, numerics=numerics, slice_terms=slice_terms,
         group=np.concatenate(group).astype(np.int32),
-        open_boundaries=OpenBoundaries(tuple(inflows), OutletSpec((x_out, 0.0), (1.0, 0.0), buffer_len, min_speed),
-                                       release_x=0.0))
-    return AtomizerScene(c, scene, geo, 1 if liq is not None else -1, duct_of_group, centre)
+        open_boundaries=OpenBoundaries(tuple(inflows), outlet, release_x=0.0))
+    return AtomizerScene(c, scene, geo, 1 if liq is not None else -1, duct_of_group, centre, scheme=sch)

@@ -21,6 +21,8 @@ VALIDATION_CASES = {
     "jet_laplace": ("jet_laplace", 10, "particles across the column radius"),
     "axis_droplet": ("axis_droplet", 10, "particles across the droplet radius"),
     "rayleigh_plateau": ("rayleigh_plateau", 8, "particles across the column radius"),
+    "outlet_reflection": ("outlet_reflection", 10, "particles across the pulse width"),
+    "open_channel": ("open_channel", 20, "particles across the channel height"),
 }
 
 

@@ -78,7 +78,12 @@ struct ForceParams {
 };
 
 // With `Shift`, the force pass also accumulates the zeroth-order residue
-// grad C_a = sum_b V_b grad W_ab (zero on a uniform distribution) for particle shifting.
+// grad C_a = sum_b V_b grad W_ab (zero on a uniform distribution) for particle shifting. It is
+// zeroed for a particle with a wall or open-boundary buffer particle in its support: walls and
+// buffers keep their own lattice (buffers move at a prescribed speed, slanted walls are stair
+// cases), so the residue beside them measures the seam, not the fluid's disorder. Shifting on it
+// flung a gas particle at the entrainment inlet to 3,500 m/s in 248 steps (atomizer PG6, smoke)
+// and one beside the cavity's slanted slip wall in PL6 at 0.87 ms.
 
 // Fused pressure + viscous force (Eqs. 6-7) and body force: acc_a = (f_p + f_v) / rho_a + g.
 // MultiPhase = false: every fluid particle has the same viscosity, so mu_bar = mu and the
@@ -106,6 +111,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
     const Real pa = prs[a], rhoa = rho[a];
     const Real mua = phases[phase[a]].mu;
     Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
+    [[maybe_unused]] bool beside_boundary = false;
     const Index* nb = nl.begin(a);
     for (Index k = 0, c = nl.count(a); k < c; ++k) {
       const Index b = nb[k];
@@ -141,6 +147,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
         gxy += (ubx - uxa) * wy;
         gyx += (uby - uya) * wx;
         gyy += (uby - uya) * wy;
+        beside_boundary |= (kb != fluid) & (dW_r != 0);
       }
       // Inter-particle viscosity of a fluid-like pair (the phase's own mu in a one-phase scene).
       const auto mu_pair = [&]() {
@@ -167,6 +174,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
     ps.acc[2 * a + 1] = fy / rhoa + fp.g.y();
     if constexpr (Shift) {
       Real* g = &(*grad_c)[6 * static_cast<std::size_t>(a)];
+      if (beside_boundary) gcx = gcy = 0;
       g[0] = gcx; g[1] = gcy; g[2] = gxx; g[3] = gxy; g[4] = gyx; g[5] = gyy;
     }
   }

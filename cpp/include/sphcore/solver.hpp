@@ -132,6 +132,10 @@ class Solver {
                const std::vector<Real>& positions_at_build, const std::vector<Real>& mass_in,
                const std::vector<Real>& mass_out, const std::vector<Real>& mass_lost, std::int32_t next_id);
   void reset_timers() { timers_ = PhaseTimers{}; }
+  // Mean outward speed of the fluid at a characteristic outlet [m/s]: state of the run, so a
+  // checkpoint saves it and a restore sets it back.
+  Real outlet_mean_speed() const { return outlet_.u_mean; }
+  void set_outlet_mean_speed(Real u) { outlet_.u_mean = u; }
 
   // Diagnostics over fluid particles.
   Real kinetic_energy() const;
@@ -148,6 +152,7 @@ class Solver {
   void check_finite_and_bounded();
   void check_in_domain();
   void update_time_step();
+  void relax_outlet_mean_speed(Real dt);
 
   SolverParams params_;
   std::vector<Phase> phases_;
@@ -168,6 +173,7 @@ class Solver {
   TimeStepLimits limits_{};
   PhaseTimers timers_;
   boundary::MassCounters mass_;
+  boundary::OutletUpdate outlet_;  // used only with a characteristic outlet
   std::vector<Real> pos_at_build_, sample_out_;
 };
 

@@ -10,6 +10,18 @@
 // its outward component (no less than a least outward speed, so that it cannot drift back or
 // sideways), and it is removed once it is one buffer length beyond the plane. The mass that enters and leaves is counted per phase.
 //
+// With `characteristic` set, the outlet is instead non-reflecting and bidirectional (after the
+// "hybrid" outlet of Negi, Ramachandran & Haftu 2020, Comput. Methods Appl. Mech. Eng.
+// 367:113119, and Lastiwka, Basa & Quinlan 2009): every step, each outflow particle with fluid
+// neighbours takes the outgoing characteristic of the fluid beside it,
+//   J = rho0 c (u_n - u_mean) + (p - p_mean),  p_buffer = p_mean + J / 2,
+//   u_buffer = (u_mean + J / (2 rho0 c)) n,
+// with u, p Shepard-interpolated from the fluid, p_mean = p_back and u_mean the mean outward
+// speed of that fluid, relaxed over `relax_time`. An outgoing sound wave (p' = rho0 c u') then
+// passes with J = 2 p' and the buffer carries it on; nothing comes back. The buffer moves with
+// the fluid, so it neither runs ahead (leaving a gap that p_back fills by suction) nor lags;
+// an outflow particle that moves back across the plane becomes fluid again.
+//
 // The update runs when the neighbour lists are rebuilt (every few steps, when particles may
 // have moved half the Verlet skin), so a scene with open boundaries keeps the skin's saving;
 // a particle is then at most skin / 2 past a plane before it is converted.
@@ -33,7 +45,19 @@ struct Outlet {
   Vec2 origin{0, 0};     // a point of the outlet plane [m]
   Vec2 direction{1, 0};  // unit outward normal
   Real length = 0;       // depth of the outflow buffer [m]
-  Real min_speed = 0;    // least outward speed of an outflow particle [m/s]
+  Real min_speed = 0;    // least outward speed of an outflow particle [m/s] (constant-pressure outlet)
+  bool characteristic = false;  // non-reflecting, bidirectional outlet (see above)
+  Real relax_time = 0;   // relaxation time of u_mean [s] (characteristic outlet)
+};
+
+// What the wall update needs for a characteristic outlet, and what it returns: the outward
+// speed of the fluid beside each outflow particle (NaN where it has no fluid neighbour), summed
+// afterwards in index order so that u_mean does not depend on the thread count.
+struct OutletUpdate {
+  Vec2 normal{1, 0};
+  Real p_mean = 0, u_mean = 0;
+  std::vector<Real> impedance;     // rho0 c per phase [kg/(m^2 s)]
+  std::vector<Real> fluid_speed;   // per particle, written by update_walls_adami2012
 };
 
 struct OpenBoundaryParams {

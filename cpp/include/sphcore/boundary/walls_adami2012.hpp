@@ -10,20 +10,25 @@
 // Buffer particles of open boundaries take part too: an inflow particle gets the same
 // extrapolated pressure (a zero-gradient pressure at a velocity inlet) and its own prescribed
 // velocity as ghost velocity; an outflow particle keeps the pressure it was given (p_back, a
-// constant-pressure outlet) and its frozen velocity.
+// constant-pressure outlet) and its frozen velocity, or, at a characteristic outlet (`outlet`
+// given), the pressure and velocity of the outgoing characteristic (open_boundaries.hpp).
 #pragma once
+#include <limits>
 #include <vector>
 #include "../domain.hpp"
 #include "../neighbor_search.hpp"
 #include "../particles.hpp"
+#include "open_boundaries.hpp"
 
 namespace sphcore::boundary {
 
 template <class Kernel>
 void update_walls_adami2012(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
-                            const Vec2& g, Real p_back, std::vector<Real>& ghost_vel) {
+                            const Vec2& g, Real p_back, std::vector<Real>& ghost_vel,
+                            OutletUpdate* outlet = nullptr) {
   const Index n = ps.size();
   ghost_vel.resize(2 * static_cast<std::size_t>(n));
+  if (outlet) outlet->fluid_speed.assign(n, std::numeric_limits<Real>::quiet_NaN());
 #pragma omp parallel for schedule(static)
   for (Index w = 0; w < n; ++w) {
     const std::int32_t kw = ps.kind[w];
@@ -32,7 +37,7 @@ void update_walls_adami2012(Particles& ps, const NeighborList& nl, const Domain&
     if (buffer) {
       ghost_vel[2 * w] = ps.wall_vel[2 * w];
       ghost_vel[2 * w + 1] = ps.wall_vel[2 * w + 1];
-      if (kw == static_cast<std::int32_t>(Kind::Outflow)) continue;
+      if (kw == static_cast<std::int32_t>(Kind::Outflow) && !outlet) continue;
     }
     const Real xw = ps.pos[2 * w], yw = ps.pos[2 * w + 1];
     Real sW = 0, sp = 0, srx = 0, sry = 0, sux = 0, suy = 0;
@@ -53,7 +58,20 @@ void update_walls_adami2012(Particles& ps, const NeighborList& nl, const Domain&
       suy += ps.vel[2 * f + 1] * W;
     }
     const Real uwx = ps.wall_vel[2 * w], uwy = ps.wall_vel[2 * w + 1];
-    if (buffer) {
+    if (kw == static_cast<std::int32_t>(Kind::Outflow)) {
+      // Characteristic outlet; with no fluid neighbour (deep in the buffer) the particle keeps
+      // its last pressure and velocity.
+      if (!(sW > 0)) continue;
+      const Vec2& nrm = outlet->normal;
+      const Real un = (sux * nrm.x() + suy * nrm.y()) / sW;
+      const Real Z = outlet->impedance[ps.phase[w]];
+      const Real J = Z * (un - outlet->u_mean) + (sp / sW - outlet->p_mean);
+      const Real ub = outlet->u_mean + 0.5 * J / Z;
+      ps.p[w] = outlet->p_mean + 0.5 * J;
+      ps.vel[2 * w] = ps.wall_vel[2 * w] = ghost_vel[2 * w] = ub * nrm.x();
+      ps.vel[2 * w + 1] = ps.wall_vel[2 * w + 1] = ghost_vel[2 * w + 1] = ub * nrm.y();
+      outlet->fluid_speed[w] = un;
+    } else if (buffer) {
       ps.p[w] = sW > 0 ? (sp + g.x() * srx + g.y() * sry) / sW : p_back;
     } else if (sW > 0) {
       // Walls move at a prescribed constant velocity here, so a_w = 0.

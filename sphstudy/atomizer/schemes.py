@@ -1,0 +1,89 @@
+"""Named sets of open-flow options for the atomizer: the paper's scheme and the quiet default.
+
+A scheme is what the paper leaves to the code beyond its equations: how the outlet treats the
+gas leaving the cavity and how the inflows start. ``paper`` is the paper as written (a
+constant-pressure outlet at p_back, inflows at full speed from t = 0, no dissipation or
+regularisation beyond Eq. 7); ``quiet`` replaces them with a non-reflecting, bidirectional
+outlet, an inflow ramp over several acoustic crossings of the cavity (so that the start-up
+pulse, about rho c U / 2 for an impulsive start, neither arises at full strength nor stays
+trapped in the cavity) and Monaghan's artificial viscosity in the gas.
+``sphstudy run --scheme NAME``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..config import Numerics
+
+#: Speed of sound of the gas [m/s] (the paper's real value at the experiment's conditions).
+GAS_SOUND_SPEED = 340.0
+OUTLETS = ("pressure", "characteristic")
+
+
+@dataclass(frozen=True)
+class Scheme:
+    name: str
+    numerics: Numerics
+    outlet: str  # "pressure" (paper: p = p_back, frozen outflow) or "characteristic"
+    # Inflow ramp from rest, in acoustic crossings of the cavity (L_cavity / c_gas); 0: the
+    # paper's impulsive start, every inflow at full speed from t = 0.
+    ramp_crossings: float
+    # Relaxation time of the characteristic outlet's mean outward speed, in crossings.
+    outlet_relax_crossings: float = 2.0
+    # Monaghan's artificial viscosity for the gas, alpha: the gas phase's viscosity becomes
+    # mu_g + rho_g alpha c_g h_s / 8, the 2D equivalence nu = alpha c h / (2 (d + 2)) (Monaghan
+    # 2005, Rep. Prog. Phys. 68:1703). It damps the particle-scale noise of a gas whose physical
+    # viscosity is negligible at the particle scale (U dx / nu = 2,300 at dx = 0.4 mm) and
+    # vanishes with h, so refining converges to the physical viscosity. 0: none (the paper).
+    gas_artificial_viscosity: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.outlet not in OUTLETS:
+            raise ValueError(f"Scheme.outlet = {self.outlet!r} is unknown: allowed {', '.join(OUTLETS)}")
+        for name in ("ramp_crossings", "outlet_relax_crossings", "gas_artificial_viscosity"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 100):
+                raise ValueError(f"Scheme.{name} = {v!r} is out of range: allowed [0, 100]")
+        if self.outlet == "characteristic" and not self.outlet_relax_crossings > 0:
+            raise ValueError("Scheme.outlet_relax_crossings must be > 0 with the characteristic outlet: "
+                             f"allowed (0, 100], got {self.outlet_relax_crossings!r}")
+
+    def crossing_time(self, cavity_length: float) -> float:
+        """One acoustic crossing of the cavity [s]."""
+        return cavity_length / GAS_SOUND_SPEED
+
+
+#: The paper's numerics, with its plain pressure sum across the interface (Eq. 7): in this
+#: scene the density-weighted (Hu & Adams) pair pressure, the default of the validation cases,
+#: grows the gas beside the liquid at the nozzle lip from rest to 80 m/s in 0.1 ms (smoke
+#: resolution, gas at rest: measured), while the plain sum keeps it below 1.2 m/s.
+ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
+
+# No particle shifting in the quiet scheme: with A = 2 (zeroed beside walls and buffers, and in
+# the ducts) the gas of PG6 was quieter still (co-flow RMS 3.7 % of U_g against 4.7 %, no
+# negative pressure), but PL6 and AG6 blew up in their gas slots at 0.55-0.93 ms at the smoke
+# spacing, wherever shifting was allowed to act; without it both ran to 3 ms (measured; the
+# README's open-flow table).
+SCHEMES = {s.name: s for s in (
+    Scheme("paper", ATOMIZER_NUMERICS, outlet="pressure", ramp_crossings=0.0),
+    Scheme("quiet", ATOMIZER_NUMERICS, outlet="characteristic", ramp_crossings=4.0, gas_artificial_viscosity=0.01),
+)}
+DEFAULT_SCHEME = "quiet"
+
+
+def scheme(name: str) -> Scheme:
+    if name not in SCHEMES:
+        raise ValueError(f"unknown scheme {name!r}: allowed {', '.join(SCHEMES)}")
+    return SCHEMES[name]
+
+
+def ramp_factor(t: float, ramp_time: float) -> float:
+    """Inflow speed / its final value at time t: 0 to 1 along half a cosine over ramp_time, whose
+    zero slope at both ends adds no impulsive acceleration of its own."""
+    if ramp_time <= 0 or t >= ramp_time:
+        return 1.0
+    if t <= 0:
+        return 0.0
+    return 0.5 * (1.0 - math.cos(math.pi * t / ramp_time))

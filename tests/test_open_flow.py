@@ -1,0 +1,106 @@
+"""Open boundaries for the gas (issue 12): the non-reflecting, bidirectional outlet, the inflow
+ramp and the named schemes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sphstudy import Simulation
+from sphstudy.atomizer import build_atomizer_scene
+from sphstudy.atomizer.schemes import SCHEMES, Scheme, ramp_factor
+from sphstudy.cases import outlet_reflection
+from sphstudy.cli import main
+from sphstudy.config import KIND_CODES
+
+
+@pytest.fixture(scope="module")
+def reflections():
+    """Signed reflection coefficients of both outlets at n = 5 (pulse width / dx)."""
+    out = {}
+    for outlet in outlet_reflection.OUTLETS:
+        sim = Simulation(outlet_reflection.build_scene(5, outlet), threads=2)
+        out[outlet] = outlet_reflection.reflection(*outlet_reflection.probe_history(sim))
+    return out
+
+
+def test_characteristic_outlet_lets_a_sound_pulse_out(reflections):
+    # Linear acoustics: the outgoing characteristic leaves, R = 0. Measured |R| = 0.061, 0.029,
+    # 0.022 at n = 5, 10, 20 (`sphstudy validate outlet_reflection --n N`); the issue asks for
+    # below 0.1, which at n = 5 is 1.6x the measurement.
+    peak, r = reflections["characteristic"]
+    assert abs(r) < 0.1, r
+    # The pulse that reached the probe is the one that was launched (0.5 % viscous and
+    # numerical loss over 6 pulse widths at n = 5: 662 Pa of 696 Pa, measured).
+    assert peak == pytest.approx(outlet_reflection.AMPLITUDE, rel=0.08)
+
+
+def test_constant_pressure_outlet_reflects_the_same_pulse(reflections):
+    # The control: the same pulse against the paper's outlet comes back almost whole (its
+    # frozen buffer does not yield, so it acts as a closed end: R = +0.85 at n = 5, +0.98 at
+    # n = 10, +1.00 at n = 20, measured), which shows that the probe does see reflections.
+    _, r = reflections["pressure"]
+    assert r > 0.7, r
+
+
+def test_buffer_particles_moving_inwards_become_fluid_again():
+    # The outlet is bidirectional: an outflow particle found back across the outlet plane at a
+    # list rebuild is fluid again, and its mass is taken off what has left.
+    scene = outlet_reflection.build_scene(5, "characteristic")
+    sim = Simulation(scene, threads=2)
+    x_out = outlet_reflection.SLAB * outlet_reflection.PULSE_WIDTH
+    first_row = np.flatnonzero((sim.kind == KIND_CODES["outflow"]) & (sim.positions[:, 0] < x_out + scene.dx))
+    ids = sim.ids[first_row].copy()
+    sim.positions[first_row, 0] = x_out - 0.1 * scene.dx
+    n_fluid = int(sim.fluid.sum())
+    sim._solver.particles_changed()  # positions edited by hand: rebuild the lists next step
+    sim.step(1)
+    back = np.isin(sim.ids, ids)
+    assert np.all(sim.kind[back] == KIND_CODES["fluid"])
+    assert int(sim.fluid.sum()) == n_fluid + len(ids)
+    assert sim.mass_out[0] == pytest.approx(-sim.mass[back].sum(), rel=1e-12)
+
+
+def test_ramp_factor_is_a_smooth_start():
+    T = 1e-3
+    t = np.linspace(-T, 2 * T, 301)
+    r = np.array([ramp_factor(x, T) for x in t])
+    assert r[t <= 0].max() == 0 and r[t >= T].min() == 1
+    assert np.all(np.diff(r) >= 0)
+    # Zero slope at both ends: the half cosine adds no impulsive acceleration of its own.
+    eps = 1e-4 * T
+    assert ramp_factor(eps, T) / eps < 1e-3 / T and (1 - ramp_factor(T - eps, T)) / eps < 1e-3 / T
+    assert ramp_factor(0.5 * T, T) == pytest.approx(0.5)
+    assert ramp_factor(0.3, 0.0) == 1.0  # no ramp: the paper's impulsive start
+
+
+def test_quiet_scheme_starts_at_rest_and_paper_scheme_at_full_speed():
+    dx = 0.4e-3
+    quiet = build_atomizer_scene("PL6", dx, scheme="quiet")
+    paper = build_atomizer_scene("PL6", dx, scheme="paper")
+    fluid = quiet.scene.kind == KIND_CODES["fluid"]
+    assert np.abs(quiet.scene.velocities[fluid]).max() == 0
+    assert np.abs(paper.scene.velocities[paper.scene.kind == KIND_CODES["fluid"]]).max() > 50
+    # Both buffers hold the final profile; the run ramps it (AtomizerRun.set_inflow).
+    inflow = quiet.scene.kind == KIND_CODES["inflow"]
+    assert np.allclose(quiet.scene.wall_velocity[inflow], paper.scene.wall_velocity[inflow])
+    assert quiet.ramp_time == pytest.approx(4 * 40e-3 / 340.0) and paper.ramp_time == 0
+    assert quiet.scene.open_boundaries.outlet.characteristic
+    assert not paper.scene.open_boundaries.outlet.characteristic
+    # Artificial viscosity in the gas only: nu_art = alpha c h_s / 8 with h_s = dx (quintic).
+    gas_q, gas_p = quiet.scene.phases[0], paper.scene.phases[0]
+    assert gas_q.mu - gas_p.mu == pytest.approx(gas_p.rho0 * 0.01 * gas_p.c * dx / 8, rel=1e-12)
+    assert quiet.scene.phases[1] == paper.scene.phases[1]
+    assert quiet.scene.numerics == paper.scene.numerics
+
+
+def test_bad_scheme_is_refused(capsys):
+    assert main(["run", "PG6", "--scheme", "nope"]) == 2
+    assert "invalid choice: 'nope'" in capsys.readouterr().err
+    with pytest.raises(ValueError, match=r"Scheme.outlet = 'open' is unknown: allowed pressure, characteristic"):
+        Scheme("x", SCHEMES["quiet"].numerics, outlet="open", ramp_crossings=1.0)
+    with pytest.raises(ValueError, match=r"Scheme.ramp_crossings = -1.0 is out of range: allowed \[0, 100\]"):
+        Scheme("x", SCHEMES["quiet"].numerics, outlet="pressure", ramp_crossings=-1.0)
+    assert math.isclose(SCHEMES["quiet"].crossing_time(34e-3), 1e-4)
