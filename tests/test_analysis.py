@@ -420,6 +420,87 @@ def test_analyze_without_pairs_reports_why():
     assert abs(result["wave_speed_m_s"] - UC_TRUE_M_S) <= result["wave_speed_uncertainty_m_s"]
 
 
+# --- a verdict only where the record supports one -------------------------------------
+
+U_GAS_M_S = 54.9  # PL4's gas: a default start-up of 3 x 40 mm / 54.9 m/s = 2.19 ms
+
+
+def jet_arriving(ds, arrival_s):
+    """``ds`` with the liquid absent from every probe until ``arrival_s``: a jet leaving the nozzle
+    wets both probes of a pair at once, a symmetric step that outweighs any wave after it."""
+    early = ds["time"].values < arrival_s
+    liquid = ds["liquid"].values.copy()
+    liquid[early] = 0.0
+    return ds.assign(liquid=(("time", "probe"), liquid))
+
+
+def test_start_up_default_is_three_convective_times_of_the_cavity():
+    from sphstudy.analysis.support import CAVITY_LENGTH_M, START_UP_CONVECTIVE_TIMES, default_start_up_s
+    from sphstudy.atomizer.nozzle import CAVITY_LENGTH
+
+    assert CAVITY_LENGTH_M == CAVITY_LENGTH  # the analysis's copy of the geometry's number
+    assert default_start_up_s({"U_gas_m_s": U_GAS_M_S}) == pytest.approx(START_UP_CONVECTIVE_TIMES * 0.04 / U_GAS_M_S)
+    assert default_start_up_s({}) == 0.0  # an experiment's or a synthetic record: nothing to discard
+
+
+def test_record_within_the_start_up_is_undetermined():
+    # The demo campaign's record: 1 ms, shorter than the start-up, the jet arriving at 0.3 ms.
+    ds = jet_arriving(jet_dataset(n=20, bottom_sign=-1.0), 0.3e-3)
+    ds.attrs["U_gas_m_s"] = U_GAS_M_S
+    result = analyze(ds)
+    assert result["mode"] == "undetermined" and result["symmetry"] == "undetermined"
+    assert "after the start-up" in result["undetermined_reason"]
+    assert result["f_peak_hz"] is None and result["analysed_length_s"] == 0.0
+    # The energy split alone calls it pulsating, from the arrival's symmetric step: what Table 3
+    # reported before.  Without the discard it is still undetermined: no peak is resolved.
+    assert jet_mode(ds).mode in ("pulsating", "Puls./Flap.")
+    no_discard = analyze(ds, start_up_s=0.0)
+    assert no_discard["mode"] == "undetermined" and no_discard["undetermined_reason"].startswith("no resolved peak")
+
+
+def test_record_without_a_resolved_peak_is_undetermined():
+    # 6.85 ms after no start-up: Welch's default quarter-record segment resolves 588 Hz, so the
+    # 437 Hz wave falls in the first bin.
+    result = analyze(jet_dataset(n=137))
+    assert result["mode"] == "undetermined" and result["symmetry"] == "undetermined"
+    assert result["undetermined_reason"].startswith("no resolved peak")
+    assert result["peak_resolved"] is False
+    assert result["mode_antisymmetric_share"] > 0.5  # the numbers stay; the verdict does not
+
+
+def test_record_with_too_few_periods_is_undetermined():
+    # One segment over 6.85 ms resolves the 437 Hz peak (146 Hz bins, 3 steps above 0 Hz), but
+    # the record holds 3 periods of it: fewer than MIN_PERIODS = 4.
+    ds = jet_dataset(n=137)
+    result = analyze(ds, nperseg=137)
+    assert result["peak_resolved"] is True
+    assert result["mode"] == "undetermined" and "3 periods" in result["undetermined_reason"]
+    assert analyze(ds, nperseg=137, min_periods=2.5)["mode"] == "flapping"  # the threshold decides
+
+
+def test_record_long_enough_after_the_start_up_gives_the_mode():
+    # 0.41 s of a flapping jet that arrives at 2 ms: the symmetric step of its arrival lies in
+    # the discarded start-up (2.19 ms), and the rest holds 180 periods of 437 Hz.
+    ds = jet_arriving(jet_dataset(bottom_sign=-1.0), 2e-3)
+    ds.attrs["U_gas_m_s"] = U_GAS_M_S
+    result = analyze(ds)
+    assert result["start_up_s"] == pytest.approx(3 * 0.04 / U_GAS_M_S)
+    assert result["analysed_length_s"] == pytest.approx(N_SAMPLES / FS_HZ - result["start_up_s"], abs=1 / FS_HZ)
+    assert result["undetermined_reason"] is None
+    assert result["mode"] == "flapping" and result["symmetry"] == "sinusoidal"
+    assert abs(result["f_peak_hz"] - F_TRUE_HZ) <= result["f_resolution_hz"]
+    # The discard is what makes it so: a short record with the arrival inside it is dominated by the
+    # symmetric step (share > 0.25: pulsating is called present).
+    short = jet_arriving(jet_dataset(bottom_sign=-1.0, n=2000), 10e-3)  # 100 ms, arrival at 10 ms
+    assert analyze(short, start_up_s=0.0)["mode_symmetric_share"] > 0.25
+    assert analyze(short, start_up_s=10e-3)["mode"] == "flapping"
+
+
+def test_negative_start_up_is_refused():
+    with pytest.raises(ValueError, match="start_up_s"):
+        analyze(jet_dataset(n=1024), start_up_s=-1e-3)
+
+
 # --- command line ----------------------------------------------------------------------
 
 

@@ -147,6 +147,53 @@ def test_table3_agreement(observed, reference, verdict):
     assert load_script("table3").agreement(observed, reference) == verdict
 
 
+def synthetic_probes(path: Path, case: str, *, fs_hz: float, n: int, arrival_s: float, f_hz: float = 437.0) -> Path:
+    """A probe file as `sphstudy run` writes one for ``case``: a pair 1 mm above and below the axis
+    at 2 D_l, dry until the jet arrives at ``arrival_s``, then flapping at ``f_hz`` with noise."""
+    import xarray as xr
+
+    rng = np.random.default_rng(5)
+    t = np.arange(n) / fs_hz
+    wave = 0.3 * np.sin(2 * np.pi * f_hz * t)[:, None] * np.array([1.0, -1.0])
+    liquid = np.clip(0.5 + wave + 0.05 * rng.standard_normal((n, 2)), 0, 1)
+    liquid[t < arrival_s] = 0.0
+    info = CASES[case]
+    xr.Dataset({"liquid": (("time", "probe"), liquid)},
+               coords={"time": ("time", t, {"units": "s"}), "probe_x": ("probe", [4e-3, 4e-3]),
+                       "probe_y": ("probe", [1e-3, -1e-3])},
+               attrs={"case": case, "U_gas_m_s": info.U_gas, "preset": "synthetic"}).to_netcdf(path)
+    return path
+
+
+@pytest.mark.parametrize("fs_hz, n, mode, agreement_experiment, agreement_paper", [
+    (50e3, 50, None, "n/a", "n/a"),  # the demo's 1 ms: all start-up (1.47 ms for PL6)
+    (20e3, 4000, "Flap.", "no", "partial"),  # 0.2 ms: 87 periods after the start-up
+])
+def test_table3_gives_an_agreement_only_from_a_record_that_supports_it(
+        tmp_path, fs_hz, n, mode, agreement_experiment, agreement_paper):
+    # PL6: the demo's Table 3 called it pulsating ("yes" against the experiment) from the
+    # symmetric step of a jet that had just left the nozzle.
+    probes = synthetic_probes(tmp_path / "PL6.nc", "PL6", fs_hz=fs_hz, n=n, arrival_s=0.3e-3)
+    record = tmp_path / "record.json"
+    record.write_text("{}")
+    summary = load_script("analyse_case").summarise(str(probes), str(record), "PL6")
+    assert summary["mode_table3"] == mode
+    assert summary["start_up_s"] == pytest.approx(3 * 0.04 / CASES["PL6"].U_gas)
+    if mode is None:
+        assert summary["mode"] == summary["symmetry"] == "undetermined"
+        assert "start-up" in summary["undetermined_reason"]
+        assert summary["f_peak_hz"] is None
+    else:
+        assert summary["undetermined_reason"] is None and summary["f_peak_hz"] == pytest.approx(437, abs=10)
+    table3 = load_script("table3")
+    [row] = table3.table3_rows([summary])
+    assert row["mode_this_run"] == (mode or "undetermined")
+    assert (row["agreement_experiment"], row["agreement_paper_simulation"]) == (agreement_experiment, agreement_paper)
+    table3.write_csv([row], tmp_path / "table3.csv")
+    with open(tmp_path / "table3.csv", newline="") as handle:
+        assert next(csv.DictReader(handle))["agreement_experiment"] == agreement_experiment
+
+
 @pytest.fixture(scope="module")
 def smoke_campaign(tmp_path_factory):
     """A smoke campaign of two cases through `sphstudy campaign`, with its report."""
@@ -172,8 +219,11 @@ def test_smoke_campaign_writes_table3_summaries_and_report(smoke_campaign):
         summary = json.loads((run / row["case"] / "summary.json").read_text())
         assert row["mode_experiment"] == case.mode_experiment
         assert row["mode_paper_simulation"] == case.mode_paper_simulation
-        assert row["mode_this_run"] == (summary["mode_table3"] or "")
+        assert row["mode_this_run"] == load_script("table3").mode_shown(summary)
         assert row["agreement_experiment"] == agreement(summary["mode_table3"], case.mode_experiment)
+        # 0.2 ms lies inside the start-up (3 x 40 mm / U_g = 2.2 ms for PL4): no verdict, no agreement.
+        assert summary["start_up_s"] > summary["record_length_s"]
+        assert row["mode_this_run"] == "undetermined" and row["agreement_experiment"] == "n/a"
         assert summary["mode_table3"] in (None, "Puls.", "Flap.", "Puls./Flap.")
         # A quantity is either given or explained: a smoke record is too short for some of them.
         if summary["f_peak_hz"] is None or summary["mode_table3"] is None:

@@ -14,6 +14,7 @@ from .profiles import velocity_profiles
 from .schema import ProbeSchemaError, load_probes, validate_probes
 from .spectra import cross_spectrum
 from .summary import analyze
+from .support import default_start_up_s, discard_start_up
 from .symmetry import PairSymmetry, pair_symmetry
 from .waves import WaveSpeed, wave_speed
 
@@ -24,6 +25,8 @@ __all__ = [
     "WaveSpeed",
     "analyze",
     "cross_spectrum",
+    "default_start_up_s",
+    "discard_start_up",
     "jet_mode",
     "line_stations",
     "load_probes",

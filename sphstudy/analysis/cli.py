@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 PROG = "sphstudy analyze"
@@ -28,6 +29,13 @@ def _positive_float(text: str) -> float:
     return value
 
 
+def _non_negative_float(text: str) -> float:
+    value = float(text)
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a number >= 0, got {text}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG,
@@ -44,6 +52,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--liquid-diameter", type=_positive_float, default=2e-3, metavar="M",
         help="liquid diameter D_l, metres (default 0.002); symmetry and mode use the pair nearest 2 D_l",
     )  # fmt: skip
+    parser.add_argument(
+        "--start-up", type=_non_negative_float, metavar="S", dest="start_up_s",
+        help="start-up discarded, seconds (default: 3 convective times of the cavity, 3 x 40 mm / U_gas, "
+        "for a file from `sphstudy run`; 0 for a file without its U_gas_m_s attribute)",
+    )  # fmt: skip
     return parser
 
 
@@ -58,14 +71,18 @@ def main(argv: list[str] | None = None) -> int:
     from .plots import write_plots
     from .schema import load_probes
     from .summary import analyze
+    from .support import discard_start_up
 
     spectral = dict(nperseg=args.nperseg, f_min_hz=args.fmin, f_max_hz=args.fmax)
     try:
         dataset = load_probes(args.file, min_frequency_hz=args.fmin)
-        result = analyze(dataset, liquid_diameter_m=args.liquid_diameter, **spectral)
-        if args.plots:
+        result = analyze(dataset, liquid_diameter_m=args.liquid_diameter, start_up_s=args.start_up_s, **spectral)
+        if args.plots and result["reference_probes"] is None:
+            result["notes"].append("plots: none written, no spectrum after the start-up")
+        elif args.plots:  # of what was analysed: the record after the start-up
             reference = tuple(result["reference_probes"])
-            written = write_plots(dataset, args.plots, reference_probes=reference, **spectral)
+            analysed = discard_start_up(dataset, result["start_up_s"])
+            written = write_plots(analysed, args.plots, reference_probes=reference, **spectral)
             result["plots"] = [str(path) for path in written]
     except (OSError, ValueError) as exc:  # bad input: ProbeSchemaError is a ValueError
         print(f"{PROG}: error: {exc}", file=sys.stderr)

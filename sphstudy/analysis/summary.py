@@ -14,6 +14,14 @@ from .pod import snapshot_pod
 from .profiles import velocity_profiles
 from .schema import load_probes, sampling_interval_s
 from .spectra import cross_spectrum
+from .support import (
+    MIN_PERIODS,
+    MIN_SAMPLES,
+    default_start_up_s,
+    discard_start_up,
+    peak_is_resolved,
+    unsupported_because,
+)
 from .symmetry import (
     DOWNSTREAM_DIAMETERS,
     LIQUID_DIAMETER_M,
@@ -35,6 +43,8 @@ def analyze(
     max_phase_deviation_rad: float = MAX_PHASE_DEVIATION_RAD,
     min_coherence: float = MIN_COHERENCE,
     min_share: float = MIN_SHARE,
+    start_up_s: float | None = None,
+    min_periods: float = MIN_PERIODS,
 ) -> dict:
     """Run every analysis the data allows and return plain Python values.
 
@@ -45,29 +55,49 @@ def analyze(
     probe, its auto-spectrum.  Its peak ``f_peak_hz`` is where the wave phases
     are read.  Quantities that the data cannot give are ``None``.
 
+    The first ``start_up_s`` seconds are discarded before anything is computed (default:
+    :func:`~sphstudy.analysis.support.default_start_up_s`, a few convective times of the cavity
+    for a ``sphstudy run`` file, nothing otherwise).  ``symmetry`` and ``mode`` are
+    ``"undetermined"``, with ``undetermined_reason``, when the rest has no resolved peak or
+    holds fewer than ``min_periods`` periods of it (see :mod:`sphstudy.analysis.support`).
+
     Keys (units in the names): ``f_peak_hz``, ``f_resolution_hz``, ``phase_rad``,
     ``phase_uncertainty_rad``, ``coherence``, ``reference_probes``, ``symmetry``,
     ``mode``, ``mode_symmetric_share``, ``mode_antisymmetric_share``,
     ``mode_probe_x_m``, ``wave_speed_m_s``, ``wave_speed_uncertainty_m_s``,
     ``wavelength_m``, ``wavelength_uncertainty_m``, ``wave_station_x_m``,
     ``pod_f_hz``, ``pod_f_resolution_hz``, ``pod_wavelength_m``,
-    ``pod_wavelength_uncertainty_m``, ``pod_energy_fraction``, ``profiles`` and
-    the record description ``n_probes``, ``n_samples``, ``sampling_rate_hz``,
-    ``record_length_s``.
+    ``pod_wavelength_uncertainty_m``, ``pod_energy_fraction``, ``profiles``,
+    ``peak_resolved``, ``undetermined_reason``, the record description ``n_probes``,
+    ``n_samples``, ``sampling_rate_hz``, ``record_length_s`` (the whole record) and
+    ``start_up_s``, ``analysed_length_s`` (what is left of it).
     """
+    if not (math.isfinite(min_periods) and min_periods > 0):
+        raise ValueError(f"min_periods must be a finite number > 0, got {min_periods!r}")
     dataset = load_probes(source, min_frequency_hz=f_min_hz)
     spectral = dict(nperseg=nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
     x_target_m = downstream_diameters * liquid_diameter_m
     dt = sampling_interval_s(dataset["time"].values)
+    if start_up_s is None:
+        start_up_s = default_start_up_s(dataset.attrs)
+    record = dataset
+    dataset = discard_start_up(record, start_up_s)
     result: dict = {
-        "n_probes": dataset.sizes["probe"],
-        "n_samples": dataset.sizes["time"],
+        "n_probes": record.sizes["probe"],
+        "n_samples": record.sizes["time"],
         "sampling_rate_hz": 1 / dt,
-        "record_length_s": dataset.sizes["time"] * dt,
+        "record_length_s": record.sizes["time"] * dt,
+        "start_up_s": float(start_up_s),
+        "analysed_length_s": dataset.sizes["time"] * dt,
     }
 
     notes: list[str] = []  # why a quantity is None
     pairs = top_bottom_pairs(dataset)
+    if dataset.sizes["time"] < MIN_SAMPLES:
+        reason = (f"the record ({result['record_length_s']:.4g} s) leaves {dataset.sizes['time']} samples "
+                  f"after the start-up of {start_up_s:.4g} s, fewer than {MIN_SAMPLES}")
+        notes.append(f"no spectral analysis: {reason}")
+        return json_ready(_nothing_resolved(result, notes, reason if pairs else None))
     try:
         stations = line_stations(dataset)
     except ValueError as exc:
@@ -89,6 +119,10 @@ def analyze(
         mode_antisymmetric_share=None,
         mode_probe_x_m=None,
     )
+    reason = unsupported_because(result["f_peak_hz"], result["f_resolution_hz"], result["analysed_length_s"],
+                                 min_periods=min_periods)
+    result.update(peak_resolved=peak_is_resolved(result["f_peak_hz"], result["f_resolution_hz"]),
+                  undetermined_reason=reason if pairs else None)
     if pairs:
         symmetry = pair_symmetry(
             dataset,
@@ -105,6 +139,9 @@ def analyze(
             mode_antisymmetric_share=mode.antisymmetric_share,
             mode_probe_x_m=mode.probe_x_m,
         )
+        if reason is not None:
+            result.update(symmetry="undetermined", mode="undetermined")
+            notes.append(f"symmetry and mode undetermined: {reason}")
     else:
         notes.append("symmetry and mode: no top/bottom pair (same probe_x, probe_y of opposite sign)")
 
@@ -158,6 +195,18 @@ def analyze(
         }
     result["notes"] = notes
     return json_ready(result)
+
+
+def _nothing_resolved(result: dict, notes: list[str], reason: str | None) -> dict:
+    """``result`` with every spectral, wave, POD and profile quantity None (too little record)."""
+    verdict = "undetermined" if reason is not None else None
+    keys = ("f_peak_hz", "f_resolution_hz", "phase_rad", "phase_uncertainty_rad", "coherence", "reference_probes",
+            "mode_symmetric_share", "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s",
+            "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "wave_station_x_m",
+            "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
+            "pod_energy_fraction", "profiles")
+    return {**result, **dict.fromkeys(keys), "symmetry": verdict, "mode": verdict, "peak_resolved": False,
+            "undetermined_reason": reason, "notes": notes}
 
 
 def reference_probes(

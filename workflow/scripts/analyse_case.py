@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 from sphstudy.analysis import analyze, load_probes, velocity_profiles
+from sphstudy.analysis.support import MIN_PEAK_BINS
 from sphstudy.cases.table import CASES, NOZZLES
 
 #: The analysis reports "pulsating"/"flapping"/"Puls./Flap."; Table 3 abbreviates.
@@ -23,11 +24,12 @@ SPECTRAL_KEYS = (
 )
 RUN_ATTRIBUTES = ("dx_m", "t_end_s", "wall_time_s", "steps", "n_particles")
 
-#: A spectral peak counts only this many resolution steps above 0 Hz or more: at one step the
-#: record holds about one period, and the "peak" is the record length, not the jet.
-MIN_PEAK_BINS = 2
-#: What follows from the peak frequency, nulled with it when the peak is not resolved.
-FROM_THE_PEAK = ("f_peak_hz", "phase_rad", "coherence", "symmetry", "wave_speed_m_s",
+#: What the analysis says about the record it judged (sphstudy.analysis.support): the start-up
+#: it discarded, the length left, and why no mode or symmetry is given (null when one is).
+SUPPORT_KEYS = ("start_up_s", "analysed_length_s", "peak_resolved", "undetermined_reason")
+#: What follows from the peak frequency, nulled with it when the peak is not resolved (not more
+#: than MIN_PEAK_BINS resolution steps above 0 Hz: the "peak" is then the record length).
+FROM_THE_PEAK = ("f_peak_hz", "phase_rad", "coherence", "wave_speed_m_s",
                  "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m")
 
 
@@ -64,6 +66,7 @@ def summarise(probes_path: str, record_path: str, case: str) -> dict:
         "n_samples": int(dataset.sizes["time"]),
         "record_length_s": float(dataset["time"].values[-1] - dataset["time"].values[0]),
         **{key: None for key in SPECTRAL_KEYS},
+        **{key: None for key in SUPPORT_KEYS},
         "mode_table3": None,
         "profiles": None,
         "profile_statistics": None,
@@ -78,16 +81,16 @@ def summarise(probes_path: str, record_path: str, case: str) -> dict:
         except ValueError as error:  # too short for a spectrum, or probes that never see liquid
             summary["notes"].append(f"no spectral analysis: {error}")
         else:
-            summary.update({key: result.get(key) for key in SPECTRAL_KEYS})
+            summary.update({key: result.get(key) for key in (*SPECTRAL_KEYS, *SUPPORT_KEYS)})
             summary["notes"] += result["notes"]
             peak, resolution = result["f_peak_hz"], result["f_resolution_hz"]
-            if peak is not None and resolution is not None and peak < MIN_PEAK_BINS * resolution:
+            if peak is not None and not result["peak_resolved"]:
                 summary.update({key: None for key in FROM_THE_PEAK})
                 summary["notes"].append(
-                    f"record too short for a frequency: peak {peak:.4g} Hz is within {MIN_PEAK_BINS} resolution "
-                    f"steps ({resolution:.4g} Hz) of 0 Hz; frequency, symmetry and wave speed left empty")
-            if result["mode"] is not None:
-                summary["mode_table3"] = TABLE3_SPELLING[result["mode"]]
+                    f"record too short for a frequency: peak {peak:.4g} Hz is not more than {MIN_PEAK_BINS} "
+                    f"resolution steps ({resolution:.4g} Hz) above 0 Hz; frequency and wave speed left empty")
+            # "undetermined" (the record after the start-up supports no verdict) has no Table 3 spelling.
+            summary["mode_table3"] = TABLE3_SPELLING.get(result["mode"])
     if "u" in dataset:
         profiles = velocity_profiles(dataset)
         summary["profiles"] = {

@@ -8,7 +8,7 @@ from pathlib import Path
 from sphstudy.report_tables import write_html_table
 
 COLUMNS = ("case", "mode_experiment", "mode_paper_simulation", "mode_this_run", "agreement_experiment",
-           "agreement_paper_simulation", "f_peak_hz", "f_resolution_hz", "symmetry")
+           "agreement_paper_simulation", "f_peak_hz", "f_resolution_hz", "symmetry", "undetermined_reason")
 
 
 def agreement(observed: str | None, reference: str | None) -> str:
@@ -21,7 +21,16 @@ def agreement(observed: str | None, reference: str | None) -> str:
     return "partial" if seen & expected else "no"
 
 
+def mode_shown(summary: dict) -> str:
+    """This run's mode as Table 3 spells it; "undetermined" where the record supports no verdict
+    (too short after the start-up, no resolved peak), empty where the analysis gave none."""
+    if summary["mode_table3"] is not None:
+        return summary["mode_table3"]
+    return "undetermined" if summary.get("mode") == "undetermined" else ""
+
+
 def table3_rows(summaries: list[dict]) -> list[dict]:
+    """One row per case; an agreement only where this run has a mode ("n/a" otherwise)."""
     rows = []
     for summary in summaries:
         mode = summary["mode_table3"]
@@ -29,12 +38,13 @@ def table3_rows(summaries: list[dict]) -> list[dict]:
             "case": summary["case"],
             "mode_experiment": summary["mode_experiment"],
             "mode_paper_simulation": summary["mode_paper_simulation"],
-            "mode_this_run": mode if mode is not None else "",
+            "mode_this_run": mode_shown(summary),
             "agreement_experiment": agreement(mode, summary["mode_experiment"]),
             "agreement_paper_simulation": agreement(mode, summary["mode_paper_simulation"]),
             "f_peak_hz": summary["f_peak_hz"],
             "f_resolution_hz": summary["f_resolution_hz"],
             "symmetry": summary["symmetry"],
+            "undetermined_reason": summary.get("undetermined_reason"),
         })
     return rows
 
