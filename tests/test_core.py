@@ -21,6 +21,46 @@ def brute_force_pairs(pos, radius, lengths):
     return [set(np.nonzero(row < radius * radius)[0]) for row in r2]
 
 
+def quintic_w(r, support):
+    """The 2D quintic spline (Morris, Fox & Zhu 1997) in NumPy, h = support / 3, written from the
+    formula, not from the core: W = 7 / (478 pi h^2) [(3-q)^5 - 6 (2-q)^5 + 15 (1-q)^5]_+."""
+    h = support / 3.0
+    q = np.asarray(r) / h
+    term = lambda edge: np.clip(edge - q, 0.0, None) ** 5  # noqa: E731
+    return 7.0 / (478.0 * np.pi * h * h) * (term(3.0) - 6.0 * term(2.0) + 15.0 * term(1.0))
+
+
+def brute_force_density(sim):
+    """rho_a = m_a sum_b W(|x_a - x_b|) over every particle b, a itself included (Eq. 5), with
+    the minimum image on periodic axes: all n^2 pairs, no neighbour list."""
+    pos = np.array(sim.positions)
+    lo, hi = np.array(sim.scene.domain_lo), np.array(sim.scene.domain_hi)
+    d = pos[:, None, :] - pos[None, :, :]
+    for axis in range(2):
+        if sim.scene.periodic[axis]:
+            length = hi[axis] - lo[axis]
+            d[..., axis] -= length * np.round(d[..., axis] / length)
+    support = sim.scene.numerics.support_over_dx * sim.scene.dx
+    return np.array(sim.mass) * quintic_w(np.hypot(d[..., 0], d[..., 1]), support).sum(axis=1)
+
+
+def test_summation_density_matches_a_brute_force_sum_over_all_pairs():
+    # A jittered lattice, so that the density varies (0.25 % rms) and every pair distance differs;
+    # after a few steps (with reordering) as well as at the start.
+    scene = taylor_green.build_scene(16, Numerics(reorder_interval=1))
+    assert scene.numerics.kernel == "quintic"
+    rng = np.random.default_rng(3)
+    lo, hi = np.array(scene.domain_lo), np.array(scene.domain_hi)
+    pos = lo + np.mod(scene.positions + 0.3 * scene.dx * rng.uniform(-1, 1, scene.positions.shape) - lo, hi - lo)
+    sim = Simulation(dataclasses.replace(scene, positions=pos))
+    assert np.std(sim.density) / np.mean(sim.density) > 1e-3
+    for steps in (0, 3):
+        if steps:
+            sim.step(steps)
+        # Measured 9e-16: sums of ~30 terms in another order; a kernel or support 1e-6 off fails.
+        np.testing.assert_allclose(sim.density, brute_force_density(sim), rtol=1e-13, atol=0)
+
+
 @pytest.mark.parametrize("periodic", [(True, True), (True, False)])
 def test_neighbour_lists_match_brute_force(periodic):
     scene = poiseuille.build_scene(8) if periodic == (True, False) else taylor_green.build_scene(16)
@@ -82,7 +122,9 @@ def test_reordering_keeps_particle_identity():
     assert sorted(ids) == list(range(scene.n_particles))
     # Masses were set from each particle's target density: they follow their particle.
     rho_target = scene.density[ids]
-    np.testing.assert_allclose(sim.mass / sim.volume, sim.density)
+    # Each particle's density from its own (reordered) mass and the reordered positions: a mass
+    # left behind by the reordering would put a neighbour's mass into m_a sum_b W_ab.
+    np.testing.assert_allclose(sim.density, brute_force_density(sim), rtol=1e-13, atol=0)
     assert np.corrcoef(sim.mass, rho_target)[0, 1] > 0.99
 
 
