@@ -55,9 +55,29 @@ def test_shear_layer_survives_20000_steps():
     r = shear_layer_stress.stress(n=4, steps=20_000)
     assert r["stable"], r["reason"]
     assert r["steps"] == 20_000
-    assert r["mass_change"] == 0.0  # particle masses are constant: exact, not approximate
     assert r["energy_max_over_initial"] <= 1.0 + 1e-3  # unforced and periodic: no energy source
     assert r["trapped_gas_particles"] == 0
+
+
+def total_momentum(sim) -> np.ndarray:
+    """sum m u over the fluid, summed in id order (reordering cannot change the last bit)."""
+    order = np.argsort(sim.ids)
+    return (np.asarray(sim.mass)[order, None] * np.asarray(sim.velocities)[order]).sum(axis=0)
+
+
+def test_shear_layer_keeps_its_momentum():
+    # Periodic and unforced: pressure, viscous and surface-tension pair forces are antisymmetric
+    # (F_ab = -F_ba), so sum m u cannot change but by round-off.  (This replaces a check that the
+    # sum of constant particle masses stays constant, which could not fail.)  Measured after
+    # 5000 steps: 7.5e-14 of M U_gas in x, 2e-20 in y.  The bound leaves round-off 7x room; a
+    # body force of only 1e-3 m/s^2 over these 15 us drifts y by 1.5e-10 and fails it.
+    scene = shear_layer_stress.build_scene(4)
+    sim = Simulation(scene, threads=1)
+    start = total_momentum(sim)
+    scale = float(np.sum(sim.mass)) * shear_layer_stress.U_GAS
+    sim.step(5000)
+    drift = np.abs(total_momentum(sim) - start) / scale
+    assert np.all(drift < 5e-13), drift
 
 
 def test_stability_map_reports_each_run():
