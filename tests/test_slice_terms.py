@@ -6,6 +6,7 @@ import pytest
 
 from sphstudy.cases import hagen_poiseuille, jet_slice, rayleigh_plateau, taylor_green
 from sphstudy.config import SliceTerms
+from sphstudy.eos import tait_density
 from sphstudy.simulation import Simulation
 
 
@@ -38,9 +39,35 @@ def test_hagen_poiseuille_needs_the_cylindrical_correction():
 
 def test_jet_laplace_hoop_term_gives_the_cylinder_pressure():
     r = jet_slice.run_jet(10)
-    # With the hoop term dp = 0.975 sigma / R (2.5 %); without it the slice is a flat sheet, dp = 0.
+    # With the hoop term dp = 0.975 sigma / R (2.5 %).  (Its "off" run starts at dp = 0 with
+    # nothing to drive it, so it cannot fail: the control below replaces it.)
     assert r.error < 0.05
-    assert abs(r.extra["dp_without_hoop_over_laplace"]) < 0.01
+
+
+def hoop_off_control(hoop: str = "off", n: int = 10) -> tuple[float, float]:
+    """A liquid column started with the cylinder's jump sigma / R in its density, run for one
+    viscous time with the given hoop form: (dp at the start, dp at the end) / (sigma / R)."""
+    scene = jet_slice.column_scene(n, hoop)
+    liquid, radius = scene.phases[0], jet_slice.RADIUS
+    laplace = liquid.sigma / radius
+    density = scene.density.copy()
+    density[scene.phase == 0] = tait_density(scene.p_back + laplace, liquid.rho0, liquid.c, liquid.gamma,
+                                             scene.p_back)
+    sim = Simulation(dataclasses.replace(scene, density=density))
+    start = jet_slice.column_jump(sim, scene.slice_terms.axis_y, radius) / laplace
+    sim.advance_to(jet_slice.VISCOUS_TIMES * radius**2 * liquid.rho0 / liquid.mu)
+    return start, jet_slice.column_jump(sim, scene.slice_terms.axis_y, radius) / laplace
+
+
+def test_without_the_hoop_term_the_cylinder_jump_relaxes_away():
+    # The control starts where the hoop term holds the column (dp = sigma / R) and must lose it:
+    # the slice's interfaces are flat, nothing balances the jump.  Measured after one viscous time
+    # (the time the hoop-term run settles for): 1.0 -> -0.023 sigma / R (through -0.23 at 0.3 of
+    # it: a damped oscillation of the column's width).  With the hoop term kept on, the same start
+    # ends at 0.975, which the bound rejects.
+    start, end = hoop_off_control("off")
+    assert start == pytest.approx(1.0, abs=1e-6)
+    assert abs(end) < 0.05
 
 
 def test_axis_droplet_consistent_hoop_gives_the_sphere_pressure():
