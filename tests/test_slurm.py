@@ -3,7 +3,9 @@ folder, and two smoke cases (one per nozzle) run through snakemake-executor-plug
 profile shipped in workflow/profiles/slurm.
 
 Skipped, with the reason, where SLURM cannot start here (binaries missing, a daemon that dies or
-a node that never comes up).  Every daemon the fixture starts is stopped by its pid at teardown.
+a node that never comes up) -- except in CI (CI=true, as GitHub Actions and .ci/run set it), where
+the same reason fails the run: CI installs SLURM, so a skip there means the test never ran.  Every
+daemon the fixture starts is stopped by its pid at teardown.
 """
 
 import json
@@ -25,6 +27,23 @@ SLURM_CASES = ("PL4", "AL2M4")
 BINARIES = ("munged", "mungekey", "slurmctld", "slurmd", "sinfo", "sbatch", "squeue", "scancel", "srun")
 #: Seconds to wait for the node to report idle; Debian's slurm-wlm is up in a few seconds.
 NODE_UP_TIMEOUT_S = 60
+
+
+def cannot_start(reason: str) -> None:
+    """Skip with ``reason``; fail instead when CI is "true": there a skipped SLURM test would let
+    CI pass without the SLURM profile ever being run (issue 14)."""
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"CI=true, so this must not skip: {reason}", pytrace=False)
+    pytest.skip(reason)
+
+
+def test_a_skip_fails_under_ci(monkeypatch):
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="must not skip: no slurmd"):
+        cannot_start("no slurmd")
+    monkeypatch.setenv("CI", "false")
+    with pytest.raises(pytest.skip.Exception, match="no slurmd"):
+        cannot_start("no slurmd")
 
 
 def free_port() -> int:
@@ -89,7 +108,7 @@ def slurm_cluster(tmp_path_factory):
     """A running one-node SLURM; yields the environment (SLURM_CONF) its clients need."""
     missing = [name for name in BINARIES if shutil.which(name) is None]
     if missing:
-        pytest.skip(f"SLURM cannot start: missing {', '.join(missing)} (apt-get install slurm-wlm munge)")
+        cannot_start(f"SLURM cannot start: missing {', '.join(missing)} (apt-get install slurm-wlm munge)")
     folder = tmp_path_factory.mktemp("slurm")
     for sub in ("state", "spool", "munge"):
         (folder / sub).mkdir()
@@ -142,7 +161,7 @@ def slurm_cluster(tmp_path_factory):
         while time.monotonic() < deadline:
             dead = [name for name, process in daemons if process.poll() is not None]
             if dead:
-                pytest.skip(f"SLURM cannot start here: {', '.join(dead)} exited\n{why_down()}")
+                cannot_start(f"SLURM cannot start here: {', '.join(dead)} exited\n{why_down()}")
             query = subprocess.run(["sinfo", "--noheader", "--format=%t"], env=environment, capture_output=True,
                                    text=True)
             state = query.stdout.strip()
@@ -150,7 +169,7 @@ def slurm_cluster(tmp_path_factory):
                 break
             time.sleep(0.5)
         else:
-            pytest.skip(f"SLURM cannot start here: node state {state!r} after {NODE_UP_TIMEOUT_S} s\n{why_down()}")
+            cannot_start(f"SLURM cannot start here: node state {state!r} after {NODE_UP_TIMEOUT_S} s\n{why_down()}")
         yield environment
     finally:
         queued = subprocess.run(["squeue", "--noheader", "--format=%i"], env=environment, capture_output=True,
