@@ -28,19 +28,22 @@ class Preset:
     inflow_turbulence: float = 0.0  # synthetic gas-inflow fluctuation intensity u'/U [-]
 
     def validate(self) -> None:
-        def check(name, lo, hi=math.inf, lo_open=True):
+        def check(name, lo, hi=math.inf, lo_open=True, whole=False):
             v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi
+            number = isinstance(v, int if whole else (int, float)) and not isinstance(v, bool)
+            ok = number and math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi
             if not ok:
                 left = "(" if lo_open else "["
-                raise ValueError(f"preset {self.name}: {name} = {v!r} is out of range: allowed {left}{lo:g}, {hi:g}]")
+                kind = "whole numbers in " if whole else ""
+                raise ValueError(f"preset {self.name}: {name} = {v!r} is out of range: allowed "
+                                 f"{kind}{left}{lo:g}, {hi:g}]")
         check("dx", 0.0, 1e-3)
         check("t_end", 0.0, 10.0)
         check("sample_rate", 0.0, 1e8)
         check("frame_rate", 0.0, 1e8)
         check("snapshot_rate", 0.0, 1e8, lo_open=False)
         check("checkpoint_interval", 0.0, 1e6)
-        check("threads", 1, 4096, lo_open=False)
+        check("threads", 1, 4096, lo_open=False, whole=True)
         check("inflow_turbulence", 0.0, 0.5, lo_open=False)
         if self.frame_rate > self.sample_rate:
             raise ValueError(f"preset {self.name}: frame_rate = {self.frame_rate:g} Hz must not exceed "
