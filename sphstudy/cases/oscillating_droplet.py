@@ -23,7 +23,8 @@ energy (Lamb's method, in 2D): approximate, as it neglects the gas (mu_g / mu_l 
 the vortical layer at the interface. The SPH viscous term is a Laplacian of the velocity, which
 vanishes on a potential flow: the damping it gives comes from the interface band (and the
 particle noise). The
-measured rate is 0.05 to 1.2 of the estimate in the runs so far, and the amplitude does not
+measured rate is 0.49 (R = 10 dx) and 0.045 (R = 20 dx) of the estimate
+(results/accuracy/validate_oscillating_droplet.jsonl), and the amplitude does not
 decay monotonically (at R = 20 dx: 1, -0.91, 0.88, -0.97 at the first half periods): something,
 probably the interface's particle noise, feeds the mode about as fast as viscosity drains it
 (not established). The half periods scatter by up to 5 % about their mean at R = 5 um
