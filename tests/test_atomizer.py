@@ -64,13 +64,15 @@ def test_ducts_do_not_see_each_other_through_the_separator():
 def test_gas_at_rest_stays_at_rest(name):
     # Every region shares one lattice, so a quiescent scene has no seam where
     # sum_b V_b grad W != 0 (p_back would turn one into a force on the light gas). Before the
-    # common lattice the duct exits reached 65 m/s in 0.05 ms; round-off level now.
+    # common lattice the duct exits reached 65 m/s in 0.05 ms; round-off level now: measured
+    # 5.5e-12 m/s (PG6) and 5.4e-12 m/s (AG6) after 20 us.  The bound leaves round-off 20x room
+    # (another compiler's rounding), and lies 11 orders of magnitude below the old seam's speeds.
     s = build_atomizer_scene(name, DX).scene
     s = dataclasses.replace(s, velocities=np.zeros_like(s.velocities), wall_velocity=np.zeros_like(s.wall_velocity))
     sim = Simulation(s, threads=2)
     sim.advance_to(20e-6)
     fluid = sim.kind == KIND_CODES["fluid"]
-    assert np.abs(sim.velocities[fluid]).max() < 1e-6
+    assert np.abs(sim.velocities[fluid]).max() < 1e-10
 
 
 def test_gas_only_cases_take_the_single_phase_path():

@@ -65,6 +65,8 @@ def test_oscillating_droplet_period_against_2d_theory():
     assert r.error < 0.08
     assert r.extra["error_zero_crossings"] < 0.08
     assert r.extra["amplitude_over_eps_r2"] == pytest.approx(1.0, abs=0.2)
-    # Damping: measured 0.51 of the estimate 4 nu_l / R^2 here, 0.05 at R = 20 dx (see the module
-    # docstring), so only an upper bound is asserted: a viscosity 10x too large damps the mode out.
-    assert r.extra["damping_over_estimate"] < 3.0
+    # Damping: measured 0.49 of the estimate 4 nu_l / R^2 here (R = 10 dx, 1 thread), 0.05 at
+    # R = 20 dx (see the module docstring): it is mostly the interface band's numerical damping,
+    # so it depends on the resolution and only an upper bound is asserted, about twice the
+    # measured value at this resolution.
+    assert r.extra["damping_over_estimate"] < 1.0

@@ -80,8 +80,9 @@ def test_axis_droplet_consistent_hoop_gives_the_sphere_pressure():
 def test_rayleigh_plateau_grows_only_with_the_hoop_term():
     jet = rayleigh_plateau.growth(8, 0.7, "paper", samples=10)
     sheet = rayleigh_plateau.growth(8, 0.7, "off", samples=10)
-    # ka = 0.7: measured 1.09 x Rayleigh's inviscid rate (1.17 x Weber's) with the hoop term; the
-    # sheet without it oscillates and ends below its start.
-    assert 0.7 < jet["rate_1_s"] / jet["rayleigh_1_s"] < 1.4
+    # ka = 0.7: measured 1.13 x Rayleigh's inviscid rate with the hoop term (n = 8, 10 samples);
+    # the bound allows about twice that 13 % deviation.  The sheet without it oscillates and ends
+    # below its start.
+    assert 0.74 < jet["rate_1_s"] / jet["rayleigh_1_s"] < 1.26
     assert jet["amplitude_end"] > 2 * jet["amplitude_start"]
     assert sheet["amplitude_max_over_start"] < 1.1

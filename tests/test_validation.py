@@ -47,8 +47,10 @@ def test_poiseuille_converges(poiseuille_runs, visc):
 
 def test_couette():
     r = couette.run(16)
-    assert r.error < 0.01
-    assert r.extra["max_transient_error"] < 0.02
+    # Measured 1.03e-3 at the end and 2.57e-3 at worst during the start-up (N = 16): bounds of
+    # about twice that.
+    assert r.error < 2e-3
+    assert r.extra["max_transient_error"] < 5e-3
 
 
 @pytest.fixture(scope="module")
@@ -70,11 +72,12 @@ def test_taylor_green_converges(taylor_green_runs):
 
 def test_hydrostatic_column_holds():
     r = hydrostatic.run(10)
-    # Measured 1.5e-4 rho0 g H; without the g . r term in the wall pressure the column sags and
-    # the error is of order (support / H) = 30 %.
-    assert r.error < 1e-3
+    # Measured 1.49e-4 rho0 g H; without the g . r term in the wall pressure the column sags and
+    # the error is of order (support / H) = 30 %.  Bounds about twice the measured values (the
+    # largest speed: 3.1e-7 sqrt(g H)).
+    assert r.error < 3e-4
     assert r.extra["particles_outside_tank"] == 0
-    assert r.extra["max_speed_over_sqrt_gH"] < 1e-3
+    assert r.extra["max_speed_over_sqrt_gH"] < 6e-7
 
 
 def test_registry_rejects_unknown_case_and_bad_resolution():

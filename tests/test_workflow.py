@@ -275,6 +275,8 @@ def test_accuracy_study_tables_and_plots_a_sweep(tmp_path):
     assert {(r["case"], r["kernel"], int(r["n"])) for r in rows} == expected
     for row in rows:
         assert int(row["particles"]) > 0 and int(row["steps"]) > 0
-        assert float(row["wall_s"]) > 0 and 0 <= float(row["error"]) < 1
+        # The tiny sweep is Couette at n = 8 and 10: measured 1.9e-3 and 1.6e-3 (quintic), 3.2e-3
+        # and 2.6e-3 (Wendland C2); the bound is about twice the largest.
+        assert float(row["wall_s"]) > 0 and 0 <= float(row["error"]) < 6.5e-3
     for name in sweep:
         assert (tmp_path / "results" / "accuracy" / f"{name}_pareto.png").stat().st_size > 0
