@@ -43,7 +43,11 @@ LENGTH = 6.0  # L / H
 MACH, REYNOLDS = 0.15, 40.0
 U_B = MACH * C
 MU = RHO0 * U_B * H / REYNOLDS
-P_BACK = RHO0 * U_B**2
+# A quarter of the dynamic pressure: the background pressure times the zeroth-order residue of
+# rows sliding past each other is a drag (Wang & Hu 2025; the poiseuille case): at n = 20 the
+# pressure gradient came out 11 % too steep with p_back = rho U_b^2, 1.0 % with a quarter of it,
+# 3.4 % with none (measured).
+P_BACK = 0.25 * RHO0 * U_B**2
 T_END = 0.75 * H**2 / (MU / RHO0)  # 1.18 ms: the slowest viscous mode has decayed to exp(-0.75 pi^2)
 PULSE_X = 2.0  # x / H of the pulse probe
 
