@@ -7,7 +7,10 @@ add_library(sphcore STATIC
 )
 target_include_directories(sphcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sphcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_compile_options(sphcore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-O3 -Wall -Wextra -fno-math-errno -fno-trapping-math -fno-signed-zeros -fassociative-math>)
+# No -fassociative-math: with it the compiler may reorder a particle's sum over its neighbours
+# (it vectorises the reduction once the pair loop is branch-free) and results hang on its
+# choices; without it every sum runs in list order, the same on any thread count.
+target_compile_options(sphcore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-O3 -Wall -Wextra -fno-math-errno -fno-trapping-math -fno-signed-zeros>)
 option(SPHSTUDY_NATIVE "Optimise for the building machine (-march=native)" ON)
 if(SPHSTUDY_NATIVE)
   target_compile_options(sphcore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)

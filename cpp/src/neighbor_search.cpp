@@ -60,6 +60,7 @@ void NeighborList::build_impl(const Particles& ps, const CellGrid& grid, Real su
 #pragma omp parallel for schedule(static) reduction(max : overflow)
     for (Index i = 0; i < n; ++i) {
       const Real xi = ps.pos[2 * i], yi = ps.pos[2 * i + 1];
+      const PeriodicWrap wrap(dom);
       [[maybe_unused]] const std::int32_t gi = UseGroups ? ps.group[i] : 0, ki = ps.kind[i];
       const int cx = grid.cell_x(xi), cy = grid.cell_y(yi);
       Index* out = &index_[static_cast<std::size_t>(i) * stride_];
@@ -69,7 +70,7 @@ void NeighborList::build_impl(const Particles& ps, const CellGrid& grid, Real su
           const Index j = sorted[s];
           if (j == i) continue;
           Real dx = xi - ps.pos[2 * j], dy = yi - ps.pos[2 * j + 1];
-          dom.wrap_displacement(dx, dy);
+          wrap(dx, dy);
           bool keep = dx * dx + dy * dy < r2max;
           if constexpr (UseGroups) keep = keep && visible(gi, ki, ps.group[j], ps.kind[j]);
           if (keep) {

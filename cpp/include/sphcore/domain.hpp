@@ -1,6 +1,7 @@
 // The rectangular domain and its periodic directions.
 #pragma once
 #include <cmath>
+#include "select.hpp"
 #include "types.hpp"
 
 namespace sphcore {
@@ -31,6 +32,24 @@ struct Domain {
   }
   bool contains(Real x, Real y) const {
     return x >= lo.x() && x <= hi.x() && y >= lo.y() && y <= hi.y();
+  }
+};
+
+// The minimum-image displacement of Domain::wrap_displacement for pair loops: the periods and
+// half-periods are computed once, and the wrap is two masked adds instead of jumps taken at
+// random (a pair across the seam is rare but not predictable). Same bits as
+// wrap_displacement: d - L, d + L or d. Make one per thread, inside the parallel region, so
+// that its fields are the thread's own registers rather than loads through the shared frame.
+struct PeriodicWrap {
+  bool px, py;
+  Real Lx, hLx, Ly, hLy;
+  explicit PeriodicWrap(const Domain& d)
+      : px(d.periodic_x), py(d.periodic_y), Lx(d.length_x()), hLx(0.5 * d.length_x()), Ly(d.length_y()),
+        hLy(0.5 * d.length_y()) {}
+  void operator()(Real& dx, Real& dy) const {
+    // The flags are the same for every pair of a scene: these branches predict perfectly.
+    if (px) dx = (dx - select_gt(dx, hLx, Lx)) + select_gt(-hLx, dx, Lx);
+    if (py) dy = (dy - select_gt(dy, hLy, Ly)) + select_gt(-hLy, dy, Ly);
   }
 };
 

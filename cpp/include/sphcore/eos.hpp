@@ -18,7 +18,8 @@ struct Phase {
 inline Real power_of(Real x, Real gamma) {
   // gamma = 1 and 7 are the paper's two phases: avoid pow() for them.
   if (gamma == 1.0) return x;
-  if (gamma == 7.0) { const Real x2 = x * x; return x2 * x2 * x2 * x; }
+  // x^7 as x^3 x^4: the products the compiler formed when it was free to reassociate.
+  if (gamma == 7.0) { const Real x2 = x * x; return (x * x2) * (x2 * x2); }
   return std::pow(x, gamma);
 }
 

@@ -25,33 +25,37 @@ void density_and_pressure(Particles& ps, const NeighborList& nl, const Domain& d
                           std::vector<std::uint8_t>* near_interface = nullptr) {
   const Index n = ps.size();
   const Real W0 = kernel.W(0.0);
-  // Local copies: the compiler then knows no store in the loop can change them.
-  const Kernel ker = kernel;
-  const Domain dm = dom;
   const Real* pos = ps.pos.data();
-#pragma omp parallel for schedule(static)
-  for (Index a = 0; a < n; ++a) {
-    if (!all_kinds && !ps.is_fluid(a)) continue;
-    const Real xa = pos[2 * a], ya = pos[2 * a + 1];
-    Real s = W0;
-    [[maybe_unused]] bool other = false;
-    [[maybe_unused]] const std::int32_t pha = ps.phase[a];
-    const Index* nb = nl.begin(a);
-    for (Index k = 0, c = nl.count(a); k < c; ++k) {
-      const Index b = nb[k];
-      Real dx = xa - pos[2 * b], dy = ya - pos[2 * b + 1];
-      dm.wrap_displacement(dx, dy);
-      const Real r2 = dx * dx + dy * dy;
-      // Pairs in the list's skin (r >= support) add W = 0: no branch, so the loop vectorises.
-      s += ker.W(std::sqrt(r2));
-      if constexpr (DetectInterface)
-        other |= (ps.phase[b] != pha) & ps.is_fluid(b) & (r2 < ker.support2);
+#pragma omp parallel
+  {
+    // Per-thread copies: the compiler then keeps them in registers instead of reloading them
+    // through the shared frame after every store.
+    const Kernel ker = kernel;
+    const PeriodicWrap wrap(dom);
+#pragma omp for schedule(static)
+    for (Index a = 0; a < n; ++a) {
+      if (!all_kinds && !ps.is_fluid(a)) continue;
+      const Real xa = pos[2 * a], ya = pos[2 * a + 1];
+      Real s = W0;
+      [[maybe_unused]] bool other = false;
+      [[maybe_unused]] const std::int32_t pha = ps.phase[a];
+      const Index* nb = nl.begin(a);
+      for (Index k = 0, c = nl.count(a); k < c; ++k) {
+        const Index b = nb[k];
+        Real dx = xa - pos[2 * b], dy = ya - pos[2 * b + 1];
+        wrap(dx, dy);
+        const Real r2 = dx * dx + dy * dy;
+        // Pairs in the list's skin (r >= support) add W = 0: no branch.
+        s += ker.W(std::sqrt(r2));
+        if constexpr (DetectInterface)
+          other |= (ps.phase[b] != pha) & ps.is_fluid(b) & (r2 < ker.support2);
+      }
+      if constexpr (DetectInterface) (*near_interface)[a] = other && ps.is_fluid(a);
+      ps.vol[a] = 1.0 / s;                  // Eq. 5
+      if (!ps.is_fluid(a)) continue;
+      ps.rho[a] = ps.mass[a] * s;           // Eq. 5
+      ps.p[a] = tait_pressure(phases[ps.phase[a]], ps.rho[a], p_back);  // Eq. 8
     }
-    if constexpr (DetectInterface) (*near_interface)[a] = other && ps.is_fluid(a);
-    ps.vol[a] = 1.0 / s;                  // Eq. 5
-    if (!ps.is_fluid(a)) continue;
-    ps.rho[a] = ps.mass[a] * s;           // Eq. 5
-    ps.p[a] = tait_pressure(phases[ps.phase[a]], ps.rho[a], p_back);  // Eq. 8
   }
 }
 
@@ -88,86 +92,85 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
                              const Viscosity& viscosity, const std::vector<Phase>& phases, const ForceParams& fp,
                              const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c) {
   const Index n = ps.size();
-  // Local copies and raw pointers: the compiler then knows that no store in the pair loop
-  // changes them, and keeps them in registers.
-  const Kernel ker = kernel;
-  const Domain dm = dom;
+  // Raw pointers: the compiler then knows that no store in the pair loop changes them.
   const Real *pos = ps.pos.data(), *vel = ps.vel.data(), *vol = ps.vol.data(), *prs = ps.p.data(),
              *rho = ps.rho.data(), *ghost = ghost_vel.data();
   const std::int32_t *kind = ps.kind.data(), *phase = ps.phase.data();
   constexpr auto wall = static_cast<std::int32_t>(Kind::Wall);
+  constexpr auto slip_wall = static_cast<std::int32_t>(Kind::SlipWall);
   constexpr auto fluid = static_cast<std::int32_t>(Kind::Fluid);
-  constexpr auto buffer_kind = static_cast<std::int32_t>(Kind::Inflow);
-#pragma omp parallel for schedule(static)
-  for (Index a = 0; a < n; ++a) {
-    if (!ps.is_fluid(a)) continue;
-    const Real xa = pos[2 * a], ya = pos[2 * a + 1];
-    const Real uxa = vel[2 * a], uya = vel[2 * a + 1];
-    const Real pa = prs[a], rhoa = rho[a];
-    const Real mua = phases[phase[a]].mu;
-    Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
-    const Index* nb = nl.begin(a);
-    for (Index k = 0, c = nl.count(a); k < c; ++k) {
-      const Index b = nb[k];
-      Real dx = xa - pos[2 * b], dy = ya - pos[2 * b + 1];
-      dm.wrap_displacement(dx, dy);
-      // Pairs in the list's skin have dW = 0 and add nothing; a branch on r here would be
-      // mispredicted once the particles are disordered, which costs more than the flops.
-      const Real dW_r = ker.dW_over_r(std::sqrt(dx * dx + dy * dy));
-      const Real Vb = vol[b];
-      Real pb = prs[b];
-      if constexpr (MultiPhase) {
-        // Across an interface, the pair sees the density-weighted pressure of Hu & Adams 2006
-        // (J. Comput. Phys. 213:844), 2 (rho_b p_a + rho_a p_b) / (rho_a + rho_b), written as an
-        // effective p_b so that the pair force stays antisymmetric. With the plain sum of
-        // Eq. 7 a gas particle beside the liquid feels the liquid's pressure through 1 / rho_gas
-        // and is flung off the interface (measured: 1000x larger spurious currents).
-        if (fp.weighted_interface_pressure && phase[b] != phase[a] && is_fluid_like(kind[b])) {
-          const Real rhob = rho[b];
-          pb = 2.0 * (rhob * pa + rhoa * pb) / (rhoa + rhob) - pa;
+#pragma omp parallel
+  {
+    // Per-thread copies, kept in registers (see density_and_pressure).
+    const Kernel ker = kernel;
+    const PeriodicWrap wrap(dom);
+    const Viscosity visc = viscosity;
+    const Real eta2 = fp.eta2;
+#pragma omp for schedule(static)
+    for (Index a = 0; a < n; ++a) {
+      if (!ps.is_fluid(a)) continue;
+      const Real xa = pos[2 * a], ya = pos[2 * a + 1];
+      const Real uxa = vel[2 * a], uya = vel[2 * a + 1];
+      const Real pa = prs[a], rhoa = rho[a];
+      const Real mua = phases[phase[a]].mu;
+      Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
+      const Index* nb = nl.begin(a);
+      for (Index k = 0, c = nl.count(a); k < c; ++k) {
+        const Index b = nb[k];
+        Real dx = xa - pos[2 * b], dy = ya - pos[2 * b + 1];
+        wrap(dx, dy);
+        // Pairs in the list's skin have dW = 0 and add nothing; a branch on r here would be
+        // mispredicted once the particles are disordered, which costs more than the flops.
+        const Real dW_r = ker.dW_over_r(std::sqrt(dx * dx + dy * dy));
+        const Real Vb = vol[b];
+        Real pb = prs[b];
+        const std::int32_t kb = kind[b];
+        if constexpr (MultiPhase) {
+          // Across an interface, the pair sees the density-weighted pressure of Hu & Adams 2006
+          // (J. Comput. Phys. 213:844), 2 (rho_b p_a + rho_a p_b) / (rho_a + rho_b), written as an
+          // effective p_b so that the pair force stays antisymmetric. With the plain sum of
+          // Eq. 7 a gas particle beside the liquid feels the liquid's pressure through 1 / rho_gas
+          // and is flung off the interface (measured: 1000x larger spurious currents).
+          if (fp.weighted_interface_pressure && phase[b] != phase[a] && is_fluid_like(kb)) {
+            const Real rhob = rho[b];
+            pb = 2.0 * (rhob * pa + rhoa * pb) / (rhoa + rhob) - pa;
+          }
         }
-      }
-      terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
-      const std::int32_t kb = kind[b];
-      if constexpr (Shift) {
-        const Real wx = Vb * dW_r * dx, wy = Vb * dW_r * dy;  // V_b grad_a W_ab
-        gcx += wx;
-        gcy += wy;
-        // grad u_a = sum_b V_b (u_b - u_a) (x) grad W_ab, for the shift's velocity correction;
-        // wall neighbours enter with their ghost velocity.
-        const bool isw = kb != fluid;
-        const Real ubx = isw ? ghost[2 * b] : vel[2 * b], uby = isw ? ghost[2 * b + 1] : vel[2 * b + 1];
-        gxx += (ubx - uxa) * wx;
-        gxy += (ubx - uxa) * wy;
-        gyx += (uby - uya) * wx;
-        gyy += (uby - uya) * wy;
-      }
-      // Inter-particle viscosity of a fluid-like pair (the phase's own mu in a one-phase scene).
-      const auto mu_pair = [&]() {
+        terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
+        // A fluid neighbour brings its velocity; a wall or buffer particle its ghost velocity
+        // (the wall's mirrored one, the buffer's prescribed one). A pointer select, not a jump.
+        const Real* ub = (kb == fluid ? vel : ghost) + 2 * b;
+        if constexpr (Shift) {
+          const Real wx = Vb * dW_r * dx, wy = Vb * dW_r * dy;  // V_b grad_a W_ab
+          gcx += wx;
+          gcy += wy;
+          // grad u_a = sum_b V_b (u_b - u_a) (x) grad W_ab, for the shift's velocity correction.
+          const Real ubx = ub[0], uby = ub[1];
+          gxx += (ubx - uxa) * wx;
+          gxy += (ubx - uxa) * wy;
+          gyx += (uby - uya) * wx;
+          gyy += (uby - uya) * wy;
+        }
+        // Inter-particle viscosity of a fluid-like pair (the phase's own mu in a one-phase
+        // scene); a no-slip wall takes the fluid's mu. A free-slip wall exerts no shear: its
+        // volume enters the viscous term as 0, which adds exactly nothing.
         Real mu_bar = mua;
         if constexpr (MultiPhase) {
-          const Real mub = phases[phase[b]].mu;
-          mu_bar = fp.harmonic_viscosity ? terms::harmonic_viscosity(mua, mub)
-                                         : terms::mean_viscosity(rhoa, rho[b], mua, mub);
+          if (kb != wall) {
+            const Real mub = phases[phase[b]].mu;
+            mu_bar = fp.harmonic_viscosity ? terms::harmonic_viscosity(mua, mub)
+                                           : terms::mean_viscosity(rhoa, rho[b], mua, mub);
+          }
         }
-        return mu_bar;
-      };
-      // Separate branches, so that a fluid pair never loads the ghost velocity.
-      if (kb == fluid) {
-        viscosity(Vb, mu_pair(), fp.eta2, dW_r, dx, dy, uxa - vel[2 * b], uya - vel[2 * b + 1], fx, fy);
-      } else if (kb == wall) {
-        // No-slip wall: the ghost velocity stands for the wall; the wall takes the fluid's mu.
-        viscosity(Vb, mua, fp.eta2, dW_r, dx, dy, uxa - ghost[2 * b], uya - ghost[2 * b + 1], fx, fy);
-      } else if (kb >= buffer_kind) {
-        // Open-boundary buffer particle: a fluid particle whose velocity (its ghost) is prescribed.
-        viscosity(Vb, mu_pair(), fp.eta2, dW_r, dx, dy, uxa - ghost[2 * b], uya - ghost[2 * b + 1], fx, fy);
+        const Real Vb_visc = kb == slip_wall ? 0.0 : Vb;
+        visc(Vb_visc, mu_bar, eta2, dW_r, dx, dy, uxa - ub[0], uya - ub[1], fx, fy);
       }
-    }
-    ps.acc[2 * a] = fx / rhoa + fp.g.x();      // Eq. 6
-    ps.acc[2 * a + 1] = fy / rhoa + fp.g.y();
-    if constexpr (Shift) {
-      Real* g = &(*grad_c)[6 * static_cast<std::size_t>(a)];
-      g[0] = gcx; g[1] = gcy; g[2] = gxx; g[3] = gxy; g[4] = gyx; g[5] = gyy;
+      ps.acc[2 * a] = fx / rhoa + fp.g.x();      // Eq. 6
+      ps.acc[2 * a + 1] = fy / rhoa + fp.g.y();
+      if constexpr (Shift) {
+        Real* g = &(*grad_c)[6 * static_cast<std::size_t>(a)];
+        g[0] = gcx; g[1] = gcy; g[2] = gxx; g[3] = gxy; g[4] = gyx; g[5] = gyy;
+      }
     }
   }
 }

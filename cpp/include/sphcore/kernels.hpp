@@ -1,8 +1,11 @@
 // Smoothing kernels as value objects: no static state, so several solvers can live in one
 // process. Each is parameterised by its support radius R (the paper's "h = 3 dx" is this
 // cut-off radius) and gives W(r) and (1/r) dW/dr, the form every gradient pass needs.
+// Both are branch-free (select.hpp): a pair loop over a disordered list would otherwise
+// mispredict the jumps the compiler makes of the max(., 0) terms and of the r -> 0 guard.
 #pragma once
 #include <cmath>
+#include "select.hpp"
 #include "types.hpp"
 
 namespace sphcore {
@@ -20,19 +23,24 @@ struct QuinticSpline {
 
   Real W(Real r) const {
     const Real q = r * inv_h;
-    const Real t3 = std::max<Real>(3.0 - q, 0.0), t2 = std::max<Real>(2.0 - q, 0.0),
-               t1 = std::max<Real>(1.0 - q, 0.0);
-    const Real p3 = t3 * t3 * t3 * t3 * t3, p2 = t2 * t2 * t2 * t2 * t2, p1 = t1 * t1 * t1 * t1 * t1;
-    return sigma * (p3 - 6.0 * p2 + 15.0 * p1);
+    const Real t3 = relu_sub(3.0, q), t2 = relu_sub(2.0, q), t1 = relu_sub(1.0, q);
+    const Real s3 = t3 * t3, s2 = t2 * t2, s1 = t1 * t1;
+    // t^5 as t^4 t, summed in this order: the order the compiler chose when it was free to
+    // reassociate (-fassociative-math), kept so that results did not move when it was dropped.
+    // The two scaled terms come first so that, with FMA contraction, they are the products fused
+    // into the sums (again as before).
+    const Real m2 = (s2 * s2) * (6.0 * t2), m1 = (s1 * s1) * (15.0 * t1);
+    return sigma * (((s3 * s3) * t3 - m2) + m1);
   }
   // (1/r) dW/dr, finite at r -> 0 (the q^4 terms vanish with r).
   Real dW_over_r(Real r) const {
     const Real q = r * inv_h;
-    const Real t3 = std::max<Real>(3.0 - q, 0.0), t2 = std::max<Real>(2.0 - q, 0.0),
-               t1 = std::max<Real>(1.0 - q, 0.0);
-    const Real d = -5.0 * (t3 * t3 * t3 * t3 - 6.0 * t2 * t2 * t2 * t2 + 15.0 * t1 * t1 * t1 * t1);
-    // dW/dr = sigma * d / h; divide by r = q h.
-    return (q > 1e-12) ? sigma * d * inv_h / r : 0.0;
+    const Real t3 = relu_sub(3.0, q), t2 = relu_sub(2.0, q), t1 = relu_sub(1.0, q);
+    const Real s3 = t3 * t3, s2 = t2 * t2, s1 = t1 * t1;
+    const Real m2 = (s2 * s2) * 6.0, m1 = (s1 * s1) * 15.0;
+    const Real d = -5.0 * (((s3 * s3) - m2) + m1);
+    // dW/dr = sigma * d / h; divide by r = q h. At r = 0 the quotient is 0 / 0: masked to 0.
+    return select_gt(q, 1e-12, (sigma * inv_h) * d / r);
   }
 };
 
@@ -49,14 +57,14 @@ struct WendlandC2 {
 
   Real W(Real r) const {
     const Real q = r * inv_h;
-    const Real t = std::max<Real>(1.0 - 0.5 * q, 0.0);
+    const Real t = relu_sub(1.0, 0.5 * q);
     const Real t2 = t * t;
     return sigma * t2 * t2 * (2.0 * q + 1.0);
   }
   // dW/dr = sigma * (-5 q) (1 - q/2)^3 / h, so (1/r) dW/dr = -5 sigma (1 - q/2)^3 / h^2.
   Real dW_over_r(Real r) const {
     const Real q = r * inv_h;
-    const Real t = std::max<Real>(1.0 - 0.5 * q, 0.0);
+    const Real t = relu_sub(1.0, 0.5 * q);
     return -5.0 * sigma * t * t * t * inv_h * inv_h;
   }
 };

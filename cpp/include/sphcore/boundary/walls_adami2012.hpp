@@ -35,13 +35,14 @@ void update_walls_adami2012(Particles& ps, const NeighborList& nl, const Domain&
       if (kw == static_cast<std::int32_t>(Kind::Outflow)) continue;
     }
     const Real xw = ps.pos[2 * w], yw = ps.pos[2 * w + 1];
+    const PeriodicWrap wrap(dom);
     Real sW = 0, sp = 0, srx = 0, sry = 0, sux = 0, suy = 0;
     const Index* nb = nl.begin(w);
     for (Index k = 0, c = nl.count(w); k < c; ++k) {
       const Index f = nb[k];
       if (ps.kind[f] != static_cast<std::int32_t>(Kind::Fluid)) continue;
       Real dx = xw - ps.pos[2 * f], dy = yw - ps.pos[2 * f + 1];
-      dom.wrap_displacement(dx, dy);
+      wrap(dx, dy);
       const Real r2 = dx * dx + dy * dy;
       if (r2 >= kernel.support2) continue;  // in the list's skin only
       const Real W = kernel.W(std::sqrt(r2));

@@ -42,13 +42,14 @@ void cylindrical_viscosity(Particles& ps, const NeighborList& nl, const Domain& 
     const Real eps = geo.eps_y(y);
     if (eps < 1e-12) continue;
     const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    const PeriodicWrap wrap(dom);
     const Real uxa = ps.vel[2 * a], uya = ps.vel[2 * a + 1];
     Real gx = 0, gy = 0, norm = 0;
     const Index* nb = nl.begin(a);
     for (Index k = 0, c = nl.count(a); k < c; ++k) {
       const Index b = nb[k];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
-      dom.wrap_displacement(dx, dy);
+      wrap(dx, dy);
       const Real w = ps.vol[b] * kernel.dW_over_r(std::sqrt(dx * dx + dy * dy)) * dy;  // V_b dW_ab/dy_a
       const bool fluid_b = ps.is_fluid(b);
       const Real uxb = fluid_b ? ps.vel[2 * b] : ghost_vel[2 * b];

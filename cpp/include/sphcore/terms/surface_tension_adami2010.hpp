@@ -59,13 +59,14 @@ void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, co
   for (Index k = 0; k < m; ++k) {
     const Index a = itf.particles[k];
     const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    const PeriodicWrap wrap(dom);
     const Real Va = ps.vol[a], rhoa = ps.rho[a], ca = colour(ps, a, phase);
     Real gx = 0, gy = 0, ux = 0, uy = 0;
     const Index* nb = nl.begin(a);
     for (Index j = 0, c = nl.count(a); j < c; ++j) {
       const Index b = nb[j];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
-      dom.wrap_displacement(dx, dy);
+      wrap(dx, dy);
       const Real dW_r = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy));
       const bool fluid_b = ps.is_fluid(b);
       const Real rhob = fluid_b ? ps.rho[b] : rhoa;
@@ -105,13 +106,14 @@ void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& d
     const Real* na = &src[3 * static_cast<std::size_t>(a)];
     if (na[0] == 0.0 && na[1] == 0.0) continue;
     const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    const PeriodicWrap wrap(dom);
     Real sx = ps.vol[a] * W0 * na[0], sy = ps.vol[a] * W0 * na[1];
     const Index* nb = nl.begin(a);
     for (Index j = 0, c = nl.count(a); j < c; ++j) {
       const Index b = nb[j];
       const Real* nbv = &src[3 * static_cast<std::size_t>(b)];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
-      dom.wrap_displacement(dx, dy);
+      wrap(dx, dy);
       const Real w = ps.vol[b] * kernel.W(std::sqrt(dx * dx + dy * dy));
       sx += w * nbv[0];  // zero for neighbours without a normal
       sy += w * nbv[1];
@@ -141,6 +143,7 @@ void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Doma
     const Real* na = &nrm[3 * static_cast<std::size_t>(a)];
     if (na[0] == 0.0 && na[1] == 0.0) continue;
     const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
+    const PeriodicWrap wrap(dom);
     Real g00 = 0, g01 = 0, g10 = 0, g11 = 0;  // G
     Real a00 = 0, a01 = 0, a11 = 0;          // A (symmetric)
     const Index* nb = nl.begin(a);
@@ -149,7 +152,7 @@ void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Doma
       const Real* nbv = &nrm[3 * static_cast<std::size_t>(b)];
       if (nbv[0] == 0.0 && nbv[1] == 0.0) continue;  // only neighbours with a normal (phi_ab)
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
-      dom.wrap_displacement(dx, dy);
+      wrap(dx, dy);
       const Real w = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy)) * ps.vol[b];
       const Real gx = w * dx, gy = w * dy;  // V_b grad_a W_ab
       const Real dnx = nbv[0] - na[0], dny = nbv[1] - na[1];

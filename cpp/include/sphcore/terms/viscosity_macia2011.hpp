@@ -4,6 +4,7 @@
 // For a divergence-free field this sum approximates mu_bar Laplacian(u). The inter-particle
 // viscosity is the density-weighted mean mu_bar = (rho_a mu_b + rho_b mu_a) / (rho_a + rho_b).
 #pragma once
+#include "../select.hpp"
 #include "../types.hpp"
 
 namespace sphcore::terms {
@@ -24,7 +25,8 @@ inline Real harmonic_viscosity(Real mu_a, Real mu_b) {
 inline void viscosity_macia2011(Real K, Real Vb, Real mu_bar, Real eta2, Real dW_r, Real dx, Real dy,
                                 Real dux, Real duy, Real& fx, Real& fy) {
   const Real r2 = dx * dx + dy * dy;
-  const Real s = K * Vb * mu_bar * (dux * dx + duy * dy) / (r2 + eta2) * dW_r;  // Eq. 7
+  // Eq. 7, multiplied in the order the compiler chose when it was free to reassociate.
+  const Real s = ((dot2(dux, dx, duy, dy) * Vb) * (mu_bar * K)) / (r2 + eta2) * dW_r;  // Eq. 7
   fx += s * dx;
   fy += s * dy;
 }
