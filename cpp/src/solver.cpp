@@ -81,7 +81,8 @@ Real Solver::smoothing_length() const {
 std::size_t Solver::bytes_per_particle() const {
   // Particle fields, the ghost velocity of walls, the cell grid (index and sorted order) and
   // the neighbour list.
-  return ps_.bytes_per_particle() + 2 * sizeof(Real) + 2 * sizeof(Index) + nl_.bytes_per_particle();
+  return ps_.bytes_per_particle() + 2 * sizeof(Real) + 2 * sizeof(Index) + nl_.bytes_per_particle() +
+         active_.bytes_per_particle();
 }
 
 void Solver::rebuild_neighbors(bool force) {
@@ -103,6 +104,7 @@ void Solver::rebuild_neighbors(bool force) {
     last_reorder_step_ = steps_;
   }
   nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  active_.resize(ps_.size(), nl_.stride());
   pos_at_build_ = ps_.pos;
   travel_since_build_ = 0.0;
   ++list_builds_;
@@ -129,12 +131,12 @@ void Solver::compute_state(const Kernel& kernel) {
   if (surface_tension_) {
     near_interface_.assign(ps_.size(), 0);
     density_and_pressure<Kernel, true>(ps_, nl_, params_.domain, kernel, phases_, params_.p_back, false,
-                                       &near_interface_);
+                                       &near_interface_, &active_);
     interface_.particles.clear();
     for (Index i = 0; i < ps_.size(); ++i)
       if (near_interface_[i]) interface_.particles.push_back(i);
   } else {
-    density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back);
+    density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back, false, nullptr, &active_);
   }
   double t1 = omp_get_wtime();
   timers_.density += t1 - t0;
@@ -147,13 +149,14 @@ void Solver::compute_state(const Kernel& kernel) {
   else
     compute_forces(kernel, MorrisViscosity{});
   if (surface_tension_) {
-    terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_);
-    terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_);
-    terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, params_.hoop_curvature,
+    terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_,
+                                       active_);
+    terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_, active_);
+    terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, active_, params_.hoop_curvature,
                                      slice_geometry());
   }
   if (params_.cylindrical_viscosity)
-    terms::cylindrical_viscosity(ps_, nl_, params_.domain, kernel, phases_, ghost_vel_, slice_geometry());
+    terms::cylindrical_viscosity(ps_, nl_, params_.domain, kernel, phases_, ghost_vel_, slice_geometry(), active_);
   timers_.forces += omp_get_wtime() - t0;
 }
 
@@ -171,13 +174,17 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   std::vector<Real>* gc = params_.shifting > 0 ? &grad_c_ : nullptr;
   // The four pre-built passes: {one phase, several phases} x {without, with shifting}.
   if (!multiphase && !gc)
-    pressure_viscous_forces<Kernel, Viscosity, false, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+    pressure_viscous_forces<Kernel, Viscosity, false, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
   else if (!multiphase)
-    pressure_viscous_forces<Kernel, Viscosity, false, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+    pressure_viscous_forces<Kernel, Viscosity, false, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
   else if (!gc)
-    pressure_viscous_forces<Kernel, Viscosity, true, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+    pressure_viscous_forces<Kernel, Viscosity, true, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
   else
-    pressure_viscous_forces<Kernel, Viscosity, true, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+    pressure_viscous_forces<Kernel, Viscosity, true, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
 }
 
 void Solver::apply_shifting(Real dt) {
@@ -440,6 +447,7 @@ void Solver::restore(Real time, long steps, long list_builds, long last_reorder_
   const Real radius = list_radius();
   grid_.build(ps_, params_.domain, radius);
   nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  active_.resize(ps_.size(), nl_.stride());
   pos_at_build_ = positions_at_build;
   std::copy(now.begin(), now.end(), ps_.pos.begin());
   travel_since_build_ = travel_since_build;

@@ -3,6 +3,8 @@
 // equation of state (Eq. 8) need only positions; the fused force pass (Eqs. 6-7) needs the
 // pressures of every neighbour, walls included, so it comes after the wall update.
 #pragma once
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 #include "domain.hpp"
 #include "eos.hpp"
@@ -19,10 +21,12 @@ namespace sphcore {
 // With `all_kinds` the volumes of wall particles are summed too (used to set initial masses).
 // With `near_interface`, also flags each fluid particle that has a fluid neighbour of another
 // phase within the support (the particles surface tension visits).
+// With `active`, records for each fluid particle which list entries lie inside the support
+// (ActivePairs), for the passes that follow in the same step.
 template <class Kernel, bool DetectInterface = false>
 void density_and_pressure(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                           const std::vector<Phase>& phases, Real p_back, bool all_kinds = false,
-                          std::vector<std::uint8_t>* near_interface = nullptr) {
+                          std::vector<std::uint8_t>* near_interface = nullptr, ActivePairs* active = nullptr) {
   const Index n = ps.size();
   const Real W0 = kernel.W(0.0);
   const Real* pos = ps.pos.data();
@@ -40,16 +44,29 @@ void density_and_pressure(Particles& ps, const NeighborList& nl, const Domain& d
       [[maybe_unused]] bool other = false;
       [[maybe_unused]] const std::int32_t pha = ps.phase[a];
       const Index* nb = nl.begin(a);
-      for (Index k = 0, c = nl.count(a); k < c; ++k) {
-        const Index b = nb[k];
-        Real dx = xa - pos[2 * b], dy = ya - pos[2 * b + 1];
-        wrap(dx, dy);
-        const Real r2 = dx * dx + dy * dy;
-        // Pairs in the list's skin (r >= support) add W = 0: no branch.
-        s += ker.W(std::sqrt(r2));
-        if constexpr (DetectInterface)
-          other |= (ps.phase[b] != pha) & ps.is_fluid(b) & (r2 < ker.support2);
+      std::uint64_t* act = active ? active->row(a) : nullptr;
+      const Index c = nl.count(a);
+      int w = 0;
+      // Blocks of 64 entries, one word of the active mask each; the sum runs in list order.
+      for (Index k0 = 0; k0 < c; k0 += 64, ++w) {
+        const Index k1 = std::min<Index>(c, k0 + 64);
+        std::uint64_t mask = 0;
+        for (Index k = k0; k < k1; ++k) {
+          const Index b = nb[k];
+          Real dx = xa - pos[2 * b], dy = ya - pos[2 * b + 1];
+          wrap(dx, dy);
+          const Real r2 = dx * dx + dy * dy;
+          const Real r = std::sqrt(r2);
+          // Pairs in the list's skin (r >= support) add W = 0: no branch.
+          s += ker.W(r);
+          mask |= static_cast<std::uint64_t>(ker.inside(r)) << (k - k0);
+          if constexpr (DetectInterface)
+            other |= (ps.phase[b] != pha) & ps.is_fluid(b) & (r2 < ker.support2);
+        }
+        if (act) act[w] = mask;
       }
+      if (act)
+        for (const int nw = active->words(); w < nw; ++w) act[w] = 0;
       if constexpr (DetectInterface) (*near_interface)[a] = other && ps.is_fluid(a);
       ps.vol[a] = 1.0 / s;                  // Eq. 5
       if (!ps.is_fluid(a)) continue;
@@ -90,7 +107,8 @@ struct ForceParams {
 template <class Kernel, class Viscosity, bool MultiPhase, bool Shift>
 void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                              const Viscosity& viscosity, const std::vector<Phase>& phases, const ForceParams& fp,
-                             const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c) {
+                             const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c,
+                             const ActivePairs& active) {
   const Index n = ps.size();
   // Raw pointers: the compiler then knows that no store in the pair loop changes them.
   const Real *pos = ps.pos.data(), *vel = ps.vel.data(), *vol = ps.vol.data(), *prs = ps.p.data(),
@@ -114,13 +132,11 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       const Real pa = prs[a], rhoa = rho[a];
       const Real mua = phases[phase[a]].mu;
       Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
-      const Index* nb = nl.begin(a);
-      for (Index k = 0, c = nl.count(a); k < c; ++k) {
-        const Index b = nb[k];
+      // Only the entries inside the support (the density pass marked them): the skin's pairs
+      // would add exactly zero.
+      for_each_active(nl, active, a, [&](const Index b) {
         Real dx = xa - pos[2 * b], dy = ya - pos[2 * b + 1];
         wrap(dx, dy);
-        // Pairs in the list's skin have dW = 0 and add nothing; a branch on r here would be
-        // mispredicted once the particles are disordered, which costs more than the flops.
         const Real dW_r = ker.dW_over_r(std::sqrt(dx * dx + dy * dy));
         const Real Vb = vol[b];
         Real pb = prs[b];
@@ -164,7 +180,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
         }
         const Real Vb_visc = kb == slip_wall ? 0.0 : Vb;
         visc(Vb_visc, mu_bar, eta2, dW_r, dx, dy, uxa - ub[0], uya - ub[1], fx, fy);
-      }
+      });
       ps.acc[2 * a] = fx / rhoa + fp.g.x();      // Eq. 6
       ps.acc[2 * a + 1] = fy / rhoa + fp.g.y();
       if constexpr (Shift) {

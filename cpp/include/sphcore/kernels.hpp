@@ -21,6 +21,11 @@ struct QuinticSpline {
       : support(support_radius), h(support_radius / support_over_h), inv_h(1.0 / h),
         sigma(7.0 / (478.0 * M_PI * h * h)), support2(support_radius * support_radius) {}
 
+  // True wherever W or dW can be non-zero (ActivePairs): the max(3 - q, 0) term's test with a
+  // margin of 1e-9, since another pass may round r one ulp differently. Pairs in the margin
+  // add exactly zero.
+  bool inside(Real r) const { return r * inv_h < 3.0 * (1.0 + 1e-9); }
+
   Real W(Real r) const {
     const Real q = r * inv_h;
     const Real t3 = relu_sub(3.0, q), t2 = relu_sub(2.0, q), t1 = relu_sub(1.0, q);
@@ -54,6 +59,10 @@ struct WendlandC2 {
   explicit WendlandC2(Real support_radius)
       : support(support_radius), h(support_radius / support_over_h), inv_h(1.0 / h),
         sigma(7.0 / (4.0 * M_PI * h * h)), support2(support_radius * support_radius) {}
+
+  // True wherever W or dW can be non-zero: the max(1 - q/2, 0) term's test with a margin of 1e-9
+  // (see QuinticSpline::inside).
+  bool inside(Real r) const { return 0.5 * (r * inv_h) < 1.0 + 1e-9; }
 
   Real W(Real r) const {
     const Real q = r * inv_h;

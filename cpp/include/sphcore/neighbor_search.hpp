@@ -6,6 +6,7 @@
 // list is built by the thread that owns the particle, in a fixed cell order: the result does
 // not depend on the thread count. A particle is not in its own list.
 #pragma once
+#include <cstdint>
 #include <vector>
 #include "domain.hpp"
 #include "particles.hpp"
@@ -80,5 +81,36 @@ class NeighborList {
   int stride_ = 0;
   std::vector<Index> count_, index_;
 };
+
+// The entries of each list that lie inside the kernel support, one bit per entry (bit k of a
+// particle's row is entry k of its list). The density pass sets them; the passes after it in
+// the same step (forces, surface tension, slice terms) visit only those entries, in list
+// order, and so skip the skin's pairs, which would add exactly zero. 8 bytes per particle for
+// lists of up to 64 entries.
+class ActivePairs {
+ public:
+  void resize(Index n, int stride) {
+    words_ = (stride + 63) / 64;
+    bits_.assign(static_cast<std::size_t>(n) * words_, 0);
+  }
+  int words() const { return words_; }
+  std::uint64_t* row(Index i) { return &bits_[static_cast<std::size_t>(i) * words_]; }
+  const std::uint64_t* row(Index i) const { return &bits_[static_cast<std::size_t>(i) * words_]; }
+  std::size_t bytes_per_particle() const { return words_ * sizeof(std::uint64_t); }
+
+ private:
+  int words_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
+
+// Calls f(b) for each active neighbour b of particle a, in list order.
+template <class F>
+inline void for_each_active(const NeighborList& nl, const ActivePairs& ap, Index a, F&& f) {
+  const Index* nb = nl.begin(a);
+  const std::uint64_t* row = ap.row(a);
+  for (int w = 0, nw = ap.words(); w < nw; ++w, nb += 64) {
+    for (std::uint64_t m = row[w]; m != 0; m &= m - 1) f(nb[__builtin_ctzll(m)]);
+  }
+}
 
 }  // namespace sphcore

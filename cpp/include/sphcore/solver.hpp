@@ -154,6 +154,7 @@ class Solver {
   Particles ps_;
   CellGrid grid_;
   NeighborList nl_;
+  ActivePairs active_;  // entries of nl_ inside the support, set by the density pass
   std::vector<Real> ghost_vel_, grad_c_;
   bool surface_tension_ = false;
   Real sigma_ = 0.0, rho_sigma_ = 0.0;

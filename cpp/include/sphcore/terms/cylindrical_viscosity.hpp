@@ -33,7 +33,7 @@ struct SliceGeometry {
 template <class Kernel>
 void cylindrical_viscosity(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                            const std::vector<Phase>& phases, const std::vector<Real>& ghost_vel,
-                           const SliceGeometry& geo) {
+                           const SliceGeometry& geo, const ActivePairs& active) {
   const Index n = ps.size();
 #pragma omp parallel for schedule(static)
   for (Index a = 0; a < n; ++a) {
@@ -45,9 +45,8 @@ void cylindrical_viscosity(Particles& ps, const NeighborList& nl, const Domain& 
     const PeriodicWrap wrap(dom);
     const Real uxa = ps.vel[2 * a], uya = ps.vel[2 * a + 1];
     Real gx = 0, gy = 0, norm = 0;
-    const Index* nb = nl.begin(a);
-    for (Index k = 0, c = nl.count(a); k < c; ++k) {
-      const Index b = nb[k];
+    // Only the entries inside the support: the skin's pairs add exactly zero.
+    for_each_active(nl, active, a, [&](const Index b) {
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       wrap(dx, dy);
       const Real w = ps.vol[b] * kernel.dW_over_r(std::sqrt(dx * dx + dy * dy)) * dy;  // V_b dW_ab/dy_a
@@ -57,7 +56,7 @@ void cylindrical_viscosity(Particles& ps, const NeighborList& nl, const Domain& 
       gx += (uxb - uxa) * w;
       gy += (uyb - uya) * w;
       norm -= dy * w;  // the same sum applied to the field y
-    }
+    });
     if (norm <= 0) continue;
     const Real dux_dy = gx / norm, duy_dy = gy / norm;
     const Real nu = phases[ps.phase[a]].mu / ps.rho[a];

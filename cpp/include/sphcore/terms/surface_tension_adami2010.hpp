@@ -49,7 +49,8 @@ inline Real colour(const Particles& ps, Index i, std::int32_t phase) { return ps
 
 template <class Kernel>
 void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, const Domain& dom,
-                                 const Kernel& kernel, std::int32_t phase, InterfaceField& itf) {
+                                 const Kernel& kernel, std::int32_t phase, InterfaceField& itf,
+                                 const ActivePairs& active) {
   const Index n = ps.size();
   itf.normal.assign(3 * static_cast<std::size_t>(n), 0.0);
   // |grad C| below this is noise from an incomplete support, not an interface.
@@ -62,9 +63,8 @@ void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, co
     const PeriodicWrap wrap(dom);
     const Real Va = ps.vol[a], rhoa = ps.rho[a], ca = colour(ps, a, phase);
     Real gx = 0, gy = 0, ux = 0, uy = 0;
-    const Index* nb = nl.begin(a);
-    for (Index j = 0, c = nl.count(a); j < c; ++j) {
-      const Index b = nb[j];
+    // Only the entries inside the support: the skin's pairs add exactly zero.
+    for_each_active(nl, active, a, [&](const Index b) {
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       wrap(dx, dy);
       const Real dW_r = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy));
@@ -78,7 +78,7 @@ void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, co
       const Real cm = 0.5 * (ca + cb);
       ux += vv * cm * dx;
       uy += vv * cm * dy;
-    }
+    });
     const Real plain = std::hypot(ux, uy) / Va;
     if (plain > threshold) {
       Real* out = &itf.normal[3 * static_cast<std::size_t>(a)];
@@ -95,7 +95,7 @@ void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, co
 // over the support removes most of it at no cost away from the interface.
 template <class Kernel>
 void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
-                    InterfaceField& itf, std::vector<Real>& scratch) {
+                    InterfaceField& itf, std::vector<Real>& scratch, const ActivePairs& active) {
   const Index m = static_cast<Index>(itf.particles.size());
   scratch = itf.normal;
   const Real* src = scratch.data();
@@ -108,16 +108,15 @@ void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& d
     const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
     const PeriodicWrap wrap(dom);
     Real sx = ps.vol[a] * W0 * na[0], sy = ps.vol[a] * W0 * na[1];
-    const Index* nb = nl.begin(a);
-    for (Index j = 0, c = nl.count(a); j < c; ++j) {
-      const Index b = nb[j];
+    // Only the entries inside the support: the skin's pairs add exactly zero.
+    for_each_active(nl, active, a, [&](const Index b) {
       const Real* nbv = &src[3 * static_cast<std::size_t>(b)];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       wrap(dx, dy);
       const Real w = ps.vol[b] * kernel.W(std::sqrt(dx * dx + dy * dy));
       sx += w * nbv[0];  // zero for neighbours without a normal
       sy += w * nbv[1];
-    }
+    });
     const Real len = std::hypot(sx, sy);
     if (len > 0) {
       Real* out = &itf.normal[3 * static_cast<std::size_t>(a)];
@@ -133,8 +132,8 @@ void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& d
 // axis n_y / y = -1 / R everywhere (the sphere's 2 sigma / R), while 1 / |y| grows towards the axis.
 template <class Kernel>
 void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
-                               Real sigma, const InterfaceField& itf, HoopCurvature hoop = HoopCurvature::Off,
-                               const SliceGeometry& geo = SliceGeometry{}) {
+                               Real sigma, const InterfaceField& itf, const ActivePairs& active,
+                               HoopCurvature hoop = HoopCurvature::Off, const SliceGeometry& geo = SliceGeometry{}) {
   const Index m = static_cast<Index>(itf.particles.size());
   const Real* nrm = itf.normal.data();
 #pragma omp parallel for schedule(static)
@@ -146,11 +145,10 @@ void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Doma
     const PeriodicWrap wrap(dom);
     Real g00 = 0, g01 = 0, g10 = 0, g11 = 0;  // G
     Real a00 = 0, a01 = 0, a11 = 0;          // A (symmetric)
-    const Index* nb = nl.begin(a);
-    for (Index j = 0, c = nl.count(a); j < c; ++j) {
-      const Index b = nb[j];
+    // Only the entries inside the support: the skin's pairs add exactly zero.
+    for_each_active(nl, active, a, [&](const Index b) {
       const Real* nbv = &nrm[3 * static_cast<std::size_t>(b)];
-      if (nbv[0] == 0.0 && nbv[1] == 0.0) continue;  // only neighbours with a normal (phi_ab)
+      if (nbv[0] == 0.0 && nbv[1] == 0.0) return;  // only neighbours with a normal (phi_ab)
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       wrap(dx, dy);
       const Real w = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy)) * ps.vol[b];
@@ -159,7 +157,7 @@ void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Doma
       g00 += dnx * gx; g01 += dnx * gy;
       g10 += dny * gx; g11 += dny * gy;
       a00 -= dx * gx; a01 -= dx * gy; a11 -= dy * gy;  // (r_b - r_a) = -(dx, dy)
-    }
+    });
     const Real det = a00 * a11 - a01 * a01;
     if (!(det > 1e-12 * (a00 * a00 + a11 * a11))) continue;  // degenerate neighbour set
     // trace(G A^-1) with A^-1 = [a11 -a01; -a01 a00] / det.
