@@ -82,7 +82,7 @@ std::size_t Solver::bytes_per_particle() const {
   // Particle fields, the ghost velocity of walls, the cell grid (index and sorted order) and
   // the neighbour list.
   return ps_.bytes_per_particle() + 2 * sizeof(Real) + 2 * sizeof(Index) + nl_.bytes_per_particle() +
-         active_.bytes_per_particle();
+         active_.bytes_per_particle() + (cyl_deferred_.empty() ? 0 : 2 * sizeof(Real));
 }
 
 void Solver::rebuild_neighbors(bool force) {
@@ -155,8 +155,14 @@ void Solver::compute_state(const Kernel& kernel) {
     terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, active_, params_.hoop_curvature,
                                      slice_geometry());
   }
-  if (params_.cylindrical_viscosity)
-    terms::cylindrical_viscosity(ps_, nl_, params_.domain, kernel, phases_, ghost_vel_, slice_geometry(), active_);
+  if (params_.cylindrical_viscosity && surface_tension_) {
+    // The force pass left the cylindrical viscosity of these particles for after surface
+    // tension: the order in which the terms are added, as when it had a pass of its own.
+    for (const Index a : interface_.particles) {
+      ps_.acc[2 * a] += cyl_deferred_[2 * a];
+      ps_.acc[2 * a + 1] += cyl_deferred_[2 * a + 1];
+    }
+  }
   timers_.forces += omp_get_wtime() - t0;
 }
 
@@ -172,14 +178,26 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   const Domain& dom = params_.domain;
   if (params_.shifting > 0) grad_c_.resize(3 * ps_.pos.size());
   std::vector<Real>* gc = params_.shifting > 0 ? &grad_c_ : nullptr;
-  // The four pre-built passes: {one phase, several phases} x {without, with shifting}.
-  if (!multiphase && !gc)
+  terms::CylindricalViscosity cyl;
+  if (params_.cylindrical_viscosity) {
+    cyl.geo = slice_geometry();
+    if (surface_tension_) {
+      cyl_deferred_.resize(2 * static_cast<std::size_t>(ps_.size()));
+      cyl.defer = near_interface_.data();
+      cyl.deferred = cyl_deferred_.data();
+    }
+    fp.cylindrical = &cyl;
+  }
+  // Shifting and the cylindrical viscosity both need the velocity-gradient sums.
+  const bool grads = gc || params_.cylindrical_viscosity;
+  // The four pre-built passes: {one phase, several phases} x {without, with gradient sums}.
+  if (!multiphase && !grads)
     pressure_viscous_forces<Kernel, Viscosity, false, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
                                                             active_);
   else if (!multiphase)
     pressure_viscous_forces<Kernel, Viscosity, false, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
                                                             active_);
-  else if (!gc)
+  else if (!grads)
     pressure_viscous_forces<Kernel, Viscosity, true, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
                                                             active_);
   else

@@ -10,6 +10,7 @@
 #include "eos.hpp"
 #include "neighbor_search.hpp"
 #include "particles.hpp"
+#include "terms/cylindrical_viscosity.hpp"
 #include "terms/pressure_gradient.hpp"
 #include "terms/viscosity_macia2011.hpp"
 #include "terms/viscosity_morris1997.hpp"
@@ -96,15 +97,20 @@ struct ForceParams {
   bool harmonic_viscosity = false;          // inter-particle viscosity: harmonic or the paper's
   Real eta2 = 0.0;   // eta^2 of the viscous term
   Vec2 g{0.0, 0.0};  // body force per unit mass
+  // The cylindrical viscosity of a 2D slice (Eqs. 11-12), fused into this pass; null: off.
+  const terms::CylindricalViscosity* cylindrical = nullptr;
 };
 
-// With `Shift`, the force pass also accumulates the zeroth-order residue
-// grad C_a = sum_b V_b grad W_ab (zero on a uniform distribution) for particle shifting.
+// With `Gradients`, the force pass also accumulates the zeroth-order residue
+// grad C_a = sum_b V_b grad W_ab (zero on a uniform distribution) and the velocity gradient
+// sum_b V_b (u_b - u_a) (x) grad W_ab: for particle shifting (stored in grad_c when given) and
+// for the cylindrical viscosity (fp.cylindrical), which takes the d/dy column of the gradient
+// and one sum more, so that it needs no neighbour pass of its own.
 
 // Fused pressure + viscous force (Eqs. 6-7) and body force: acc_a = (f_p + f_v) / rho_a + g.
 // MultiPhase = false: every fluid particle has the same viscosity, so mu_bar = mu and the
 // density-weighted mean (a division per pair) is compiled out.
-template <class Kernel, class Viscosity, bool MultiPhase, bool Shift>
+template <class Kernel, class Viscosity, bool MultiPhase, bool Gradients>
 void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                              const Viscosity& viscosity, const std::vector<Phase>& phases, const ForceParams& fp,
                              const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c,
@@ -131,7 +137,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       const Real uxa = vel[2 * a], uya = vel[2 * a + 1];
       const Real pa = prs[a], rhoa = rho[a];
       const Real mua = phases[phase[a]].mu;
-      Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0;
+      Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0, norm_y = 0;
       // Only the entries inside the support (the density pass marked them): the skin's pairs
       // would add exactly zero.
       for_each_active(nl, active, a, [&](const Index b) {
@@ -156,16 +162,18 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
         // A fluid neighbour brings its velocity; a wall or buffer particle its ghost velocity
         // (the wall's mirrored one, the buffer's prescribed one). A pointer select, not a jump.
         const Real* ub = (kb == fluid ? vel : ghost) + 2 * b;
-        if constexpr (Shift) {
+        if constexpr (Gradients) {
           const Real wx = Vb * dW_r * dx, wy = Vb * dW_r * dy;  // V_b grad_a W_ab
           gcx += wx;
           gcy += wy;
-          // grad u_a = sum_b V_b (u_b - u_a) (x) grad W_ab, for the shift's velocity correction.
+          // grad u_a = sum_b V_b (u_b - u_a) (x) grad W_ab, for the shift's velocity correction
+          // and the cylindrical viscosity's du/dy.
           const Real ubx = ub[0], uby = ub[1];
           gxx += (ubx - uxa) * wx;
           gxy += (ubx - uxa) * wy;
           gyx += (uby - uya) * wx;
           gyy += (uby - uya) * wy;
+          norm_y -= dy * wy;  // the du/dy sum applied to the field y (cylindrical_viscosity.hpp)
         }
         // Inter-particle viscosity of a fluid-like pair (the phase's own mu in a one-phase
         // scene); a no-slip wall takes the fluid's mu. A free-slip wall exerts no shear: its
@@ -183,9 +191,23 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       });
       ps.acc[2 * a] = fx / rhoa + fp.g.x();      // Eq. 6
       ps.acc[2 * a + 1] = fy / rhoa + fp.g.y();
-      if constexpr (Shift) {
-        Real* g = &(*grad_c)[6 * static_cast<std::size_t>(a)];
-        g[0] = gcx; g[1] = gcy; g[2] = gxx; g[3] = gxy; g[4] = gyx; g[5] = gyy;
+      if constexpr (Gradients) {
+        if (grad_c) {
+          Real* g = &(*grad_c)[6 * static_cast<std::size_t>(a)];
+          g[0] = gcx; g[1] = gcy; g[2] = gxx; g[3] = gxy; g[4] = gyx; g[5] = gyy;
+        }
+        if (const terms::CylindricalViscosity* cyl = fp.cylindrical) {
+          Real dax, day;
+          terms::cylindrical_viscosity_increment(cyl->geo, ya - cyl->geo.axis_y, uya, mua / rhoa, gxy, gyy, norm_y,
+                                                 dax, day);
+          if (cyl->defer && cyl->defer[a]) {
+            cyl->deferred[2 * a] = dax;
+            cyl->deferred[2 * a + 1] = day;
+          } else {
+            ps.acc[2 * a] += dax;
+            ps.acc[2 * a + 1] += day;
+          }
+        }
       }
     }
   }

@@ -156,6 +156,7 @@ class Solver {
   NeighborList nl_;
   ActivePairs active_;  // entries of nl_ inside the support, set by the density pass
   std::vector<Real> ghost_vel_, grad_c_;
+  std::vector<Real> cyl_deferred_;  // cylindrical viscosity of interface particles, added after surface tension
   bool surface_tension_ = false;
   Real sigma_ = 0.0, rho_sigma_ = 0.0;
   std::vector<std::uint8_t> near_interface_;

@@ -9,11 +9,9 @@
 // so a no-slip wall completes the support as in the viscous term).
 #pragma once
 #include <cmath>
+#include <cstdint>
 #include <vector>
-#include "../domain.hpp"
-#include "../eos.hpp"
-#include "../neighbor_search.hpp"
-#include "../particles.hpp"
+#include "../types.hpp"
 
 namespace sphcore::terms {
 
@@ -30,39 +28,29 @@ struct SliceGeometry {
   }
 };
 
-template <class Kernel>
-void cylindrical_viscosity(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
-                           const std::vector<Phase>& phases, const std::vector<Real>& ghost_vel,
-                           const SliceGeometry& geo, const ActivePairs& active) {
-  const Index n = ps.size();
-#pragma omp parallel for schedule(static)
-  for (Index a = 0; a < n; ++a) {
-    if (!ps.is_fluid(a)) continue;
-    const Real y = ps.pos[2 * a + 1] - geo.axis_y;
-    const Real eps = geo.eps_y(y);
-    if (eps < 1e-12) continue;
-    const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
-    const PeriodicWrap wrap(dom);
-    const Real uxa = ps.vel[2 * a], uya = ps.vel[2 * a + 1];
-    Real gx = 0, gy = 0, norm = 0;
-    // Only the entries inside the support: the skin's pairs add exactly zero.
-    for_each_active(nl, active, a, [&](const Index b) {
-      Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
-      wrap(dx, dy);
-      const Real w = ps.vol[b] * kernel.dW_over_r(std::sqrt(dx * dx + dy * dy)) * dy;  // V_b dW_ab/dy_a
-      const bool fluid_b = ps.is_fluid(b);
-      const Real uxb = fluid_b ? ps.vel[2 * b] : ghost_vel[2 * b];
-      const Real uyb = fluid_b ? ps.vel[2 * b + 1] : ghost_vel[2 * b + 1];
-      gx += (uxb - uxa) * w;
-      gy += (uyb - uya) * w;
-      norm -= dy * w;  // the same sum applied to the field y
-    });
-    if (norm <= 0) continue;
-    const Real dux_dy = gx / norm, duy_dy = gy / norm;
-    const Real nu = phases[ps.phase[a]].mu / ps.rho[a];
-    ps.acc[2 * a] += eps * nu * dux_dy / y;                      // Eq. 12
-    ps.acc[2 * a + 1] += eps * nu * (duy_dy / y - uya / (y * y));  // Eq. 11
-  }
+// The sums over the neighbours are made by the force pass (fluid_passes.hpp), which has every
+// factor of them at hand: with w_ab = V_b dW_ab/dy_a (walls with their ghost velocity),
+//   gx = sum_b (u_b,x - u_a,x) w_ab,  gy = sum_b (u_b,y - u_a,y) w_ab,  norm = -sum_b dy_ab w_ab.
+// This closes them for one particle at distance y from the axis: the increments of its
+// acceleration (zero where eps_y < 1e-12 or the normalisation is not positive).
+inline void cylindrical_viscosity_increment(const SliceGeometry& geo, Real y, Real uya, Real nu, Real gx, Real gy,
+                                            Real norm, Real& dax, Real& day) {
+  dax = 0;
+  day = 0;
+  const Real eps = geo.eps_y(y);
+  if (eps < 1e-12 || norm <= 0) return;
+  const Real dux_dy = gx / norm, duy_dy = gy / norm;
+  dax = eps * nu * dux_dy / y;                      // Eq. 12
+  day = eps * nu * (duy_dy / y - uya / (y * y));    // Eq. 11
 }
+
+// The force pass's part of the term: where to add the increments. A particle that surface
+// tension visits gets them after that pass (in `deferred`, in the order the separate passes
+// added them), every other one at once.
+struct CylindricalViscosity {
+  SliceGeometry geo;
+  const std::uint8_t* defer = nullptr;  // per particle: add later (near an interface)
+  Real* deferred = nullptr;             // (dax, day) per particle, written where defer is set
+};
 
 }  // namespace sphcore::terms
