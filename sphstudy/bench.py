@@ -7,8 +7,15 @@ phases (neighbour search, density, walls, forces, integration) from the solver's
 
 from __future__ import annotations
 
+import json
+import os
+import platform
 import statistics
+import subprocess
+import sys
 import time
+from datetime import datetime, timezone
+from pathlib import Path
 
 from .cases import taylor_green
 from .config import Numerics
@@ -16,7 +23,9 @@ from .simulation import Simulation
 
 
 def run_bench(n: int = 200, steps: int = 50, repeats: int = 3, threads: int | None = None,
-              kernel: str = "quintic", warmup: int = 5) -> dict:
+              kernel: str = "quintic", warmup: int = 5, before_repeat=None) -> dict:
+    """``before_repeat()``, when given, is called before each timed repeat (the reference loop
+    runs there, so that both see the same minute of a noisy machine)."""
     if n < 10 or n > 5000:
         raise ValueError(f"n = {n} is out of range: allowed [10, 5000]")
     if steps < 1:
@@ -28,6 +37,8 @@ def run_bench(n: int = 200, steps: int = 50, repeats: int = 3, threads: int | No
     sim.step(warmup)
     times = []
     for _ in range(repeats):
+        if before_repeat is not None:
+            before_repeat()
         sim.reset_timers()
         t0 = time.perf_counter()
         sim.step(steps)
@@ -89,3 +100,70 @@ def run_atomizer_bench(cases: tuple[str, ...] = ("PG6", "PL6"), dx: float = 0.3e
                            "particle_steps_per_s_all": rates, "dt_s": sim.dt,
                            "time_share": {k: v / (sum(sim.timers().values()) or 1) for k, v in sim.timers().items()}}
     return out
+
+
+def run_reference(binary: str, n: int, steps: int = 100, threads: int | None = None) -> dict:
+    """One run of the fixed reference loop (../shared/bench/fused_loop_reference.cpp, compiled):
+    it prints one JSON line with its particle-steps per second."""
+    from . import _core
+
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads or _core.get_max_threads()))
+    out = subprocess.run([binary, str(n), str(steps)], capture_output=True, text=True, check=True, env=env)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def _source_commit() -> dict:
+    """The commit of the checkout the command runs in, if any (the build's own is in build)."""
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
+        dirty = bool(subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                                    text=True, check=True).stdout.strip())
+        return {"commit": head, "dirty": dirty}
+    except (OSError, subprocess.CalledProcessError):
+        return {"commit": None, "dirty": None}
+
+
+def bench_metadata() -> dict:
+    """What a benchmark record needs besides its numbers: the command, the commit the core was
+    built from, the CPU, the compiler and its flags, and the date."""
+    try:
+        from . import _build_info as bi
+
+        build = {"commit": bi.COMMIT, "dirty": bi.DIRTY, "compiler": bi.COMPILER, "build_type": bi.BUILD_TYPE,
+                 "core_flags": bi.CORE_FLAGS, "native": bi.NATIVE}
+    except ImportError:  # a core built before build facts were recorded
+        build = {"commit": None}
+    return {
+        "command": " ".join(["sphstudy", *sys.argv[1:]]) if Path(sys.argv[0]).name == "sphstudy" else " ".join(sys.argv),
+        "build": build,
+        "checkout": _source_commit(),
+        "cpu_model": _cpu_model(),
+        "cpu_count": os.cpu_count(),
+        "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "python": platform.python_version(),
+    }
+
+
+def write_record(directory: str | os.PathLike, record: dict, stem: str) -> Path:
+    """Writes ``record`` with its metadata as ``DIR/<stem>-<UTC time>.json``; returns the path."""
+    meta = bench_metadata()
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    stamp = meta["date"].replace(":", "").replace("+0000", "Z").replace("+00:00", "Z")
+    path = out / f"{stem}-{stamp}.json"
+    k = 1
+    while path.exists():
+        path = out / f"{stem}-{stamp}-{k}.json"
+        k += 1
+    path.write_text(json.dumps({**meta, "result": record}, indent=2, default=lambda o: o.item()) + "\n")
+    return path

@@ -68,6 +68,9 @@ def _cmd_validate(args) -> int:
 def _cmd_bench(args) -> int:
     from .bench import run_atomizer_bench, run_bench
 
+    if args.cases and args.reference:
+        print("sphstudy bench: error: --reference is for the Taylor-Green bench, not --cases", file=sys.stderr)
+        return 2
     if args.cases:
         from .cases.table import CASES
 
@@ -78,6 +81,11 @@ def _cmd_bench(args) -> int:
                   f"{', '.join(CASES)}", file=sys.stderr)
             return 2
         record = run_atomizer_bench(names, dx=args.dx, steps=args.steps, repeats=args.repeats, threads=args.threads)
+        if args.record:
+            from .bench import write_record
+
+            path = write_record(args.record, record, f"bench-{'-'.join(names)}-t{record['threads']}")
+            print(f"record written to {path}", file=sys.stderr)
         if args.json:
             print(json.dumps(record, default=_json_default))
         else:
@@ -87,9 +95,28 @@ def _cmd_bench(args) -> int:
             print(f"peak RSS {record['peak_rss_mib']:.0f} MiB")
         return 0
 
-    record = run_bench(n=args.n, steps=args.steps, repeats=args.repeats, threads=args.threads, kernel=args.kernel)
+    before = None
+    refs = []
+    if args.reference:
+        from .bench import run_reference
+
+        before = lambda: refs.append(run_reference(args.reference, args.n, threads=args.threads))  # noqa: E731
+    record = run_bench(n=args.n, steps=args.steps, repeats=args.repeats, threads=args.threads, kernel=args.kernel,
+                       before_repeat=before)
+    if refs:
+        import statistics
+
+        rates = [r["particle_steps_per_s"] for r in refs]
+        record["reference"] = {"binary": args.reference, "particle_steps_per_s": statistics.median(rates),
+                               "particle_steps_per_s_all": rates}
+        record["ratio_to_reference"] = record["particle_steps_per_s"] / statistics.median(rates)
+    if args.record:
+        from .bench import write_record
+
+        path = write_record(args.record, record, f"bench-n{args.n}-t{record['threads']}")
+        print(f"record written to {path}", file=sys.stderr)
     if not args.json:
-        record = {k: v for k, v in record.items() if k != "wall_s_all"}
+        record = {k: v for k, v in record.items() if k not in ("wall_s_all", "reference")}
     _print_record(record, args.json)
     return 0
 
@@ -235,6 +262,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--cases", help="atomizer scenes instead, e.g. PG6,PL6 (timed in turn)")
     b.add_argument("--dx", type=_positive_float, default=0.3e-3, help="particle spacing of --cases [m] (default 3e-4)")
     b.add_argument("--json", action="store_true", help="print one JSON object")
+    b.add_argument("--record", metavar="DIR", help="also write the result as JSON with the command, commit, CPU, "
+                   "compiler flags, threads and date into DIR (e.g. results/bench)")
+    b.add_argument("--reference", metavar="BINARY", help="compiled ../shared/bench/fused_loop_reference.cpp: run it "
+                   "(N = --n, 100 steps, same threads) before each repeat and report the ratio to it")
     b.set_defaults(func=_cmd_bench)
 
     s = sub.add_parser("stress", help="stability map of the shear layer: time-step safety x density ratio")
