@@ -36,8 +36,21 @@ def test_bench_json(capsys):
     assert record["bytes_per_particle"] < 400
 
 
+def test_bench_record_names_command_build_cpu_and_date(capsys, tmp_path):
+    argv = ["bench", "--n", "12", "--steps", "1", "--repeats", "1", "--threads", "1", "--json", "--record", str(tmp_path)]
+    assert main(argv) == 0
+    (path,) = tmp_path.glob("bench-n12-t1-*.json")
+    record = json.loads(path.read_text())
+    for key in ("command", "build", "checkout", "cpu_model", "date"):
+        assert key in record
+    assert {"commit", "compiler", "core_flags"} <= record["build"].keys()
+    assert record["result"]["threads"] == 1 and record["result"]["particles"] == 144
+    assert json.loads(capsys.readouterr().out)["particles"] == 144
+
+
 @pytest.mark.parametrize("argv, message", [
     (["validate", "nope"], "unknown case 'nope'"),
+    (["bench", "--cases", "PG6", "--reference", "x"], "--reference is for the Taylor-Green bench"),
     (["validate", "poiseuille", "--n", "-3"], "must be >= 1"),
     (["validate", "poiseuille", "--n", "2"], "out of range"),
     (["bench", "--n", "5"], "n = 5 is out of range"),
