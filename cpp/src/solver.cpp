@@ -88,7 +88,8 @@ Real Solver::smoothing_length() const {
 std::size_t Solver::bytes_per_particle() const {
   // Particle fields, the ghost velocity of walls, the cell grid (index and sorted order) and
   // the neighbour list.
-  return ps_.bytes_per_particle() + 2 * sizeof(Real) + 2 * sizeof(Index) + nl_.bytes_per_particle();
+  return ps_.bytes_per_particle() + 2 * sizeof(Real) + 2 * sizeof(Index) + nl_.bytes_per_particle() +
+         active_.bytes_per_particle() + (cyl_deferred_.empty() ? 0 : 2 * sizeof(Real));
 }
 
 void Solver::rebuild_neighbors(bool force) {
@@ -110,6 +111,7 @@ void Solver::rebuild_neighbors(bool force) {
     last_reorder_step_ = steps_;
   }
   nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  active_.resize(ps_.size(), nl_.stride());
   pos_at_build_ = ps_.pos;
   travel_since_build_ = 0.0;
   ++list_builds_;
@@ -136,12 +138,12 @@ void Solver::compute_state(const Kernel& kernel) {
   if (surface_tension_) {
     near_interface_.assign(ps_.size(), 0);
     density_and_pressure<Kernel, true>(ps_, nl_, params_.domain, kernel, phases_, params_.p_back, false,
-                                       &near_interface_);
+                                       &near_interface_, &active_);
     interface_.particles.clear();
     for (Index i = 0; i < ps_.size(); ++i)
       if (near_interface_[i]) interface_.particles.push_back(i);
   } else {
-    density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back);
+    density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back, false, nullptr, &active_);
   }
   double t1 = omp_get_wtime();
   timers_.density += t1 - t0;
@@ -155,13 +157,20 @@ void Solver::compute_state(const Kernel& kernel) {
   else
     compute_forces(kernel, MorrisViscosity{});
   if (surface_tension_) {
-    terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_);
-    terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_);
-    terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, params_.hoop_curvature,
+    terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_,
+                                       active_);
+    terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_, active_);
+    terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, active_, params_.hoop_curvature,
                                      slice_geometry());
   }
-  if (params_.cylindrical_viscosity)
-    terms::cylindrical_viscosity(ps_, nl_, params_.domain, kernel, phases_, ghost_vel_, slice_geometry());
+  if (params_.cylindrical_viscosity && surface_tension_) {
+    // The force pass left the cylindrical viscosity of these particles for after surface
+    // tension: the order in which the terms are added, as when it had a pass of its own.
+    for (const Index a : interface_.particles) {
+      ps_.acc[2 * a] += cyl_deferred_[2 * a];
+      ps_.acc[2 * a + 1] += cyl_deferred_[2 * a + 1];
+    }
+  }
   timers_.forces += omp_get_wtime() - t0;
 }
 
@@ -177,15 +186,31 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   const Domain& dom = params_.domain;
   if (params_.shifting > 0) grad_c_.resize(3 * ps_.pos.size());
   std::vector<Real>* gc = params_.shifting > 0 ? &grad_c_ : nullptr;
-  // The four pre-built passes: {one phase, several phases} x {without, with shifting}.
-  if (!multiphase && !gc)
-    pressure_viscous_forces<Kernel, Viscosity, false, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+  terms::CylindricalViscosity cyl;
+  if (params_.cylindrical_viscosity) {
+    cyl.geo = slice_geometry();
+    if (surface_tension_) {
+      cyl_deferred_.resize(2 * static_cast<std::size_t>(ps_.size()));
+      cyl.defer = near_interface_.data();
+      cyl.deferred = cyl_deferred_.data();
+    }
+    fp.cylindrical = &cyl;
+  }
+  // Shifting and the cylindrical viscosity both need the velocity-gradient sums.
+  const bool grads = gc || params_.cylindrical_viscosity;
+  // The four pre-built passes: {one phase, several phases} x {without, with gradient sums}.
+  if (!multiphase && !grads)
+    pressure_viscous_forces<Kernel, Viscosity, false, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
   else if (!multiphase)
-    pressure_viscous_forces<Kernel, Viscosity, false, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
-  else if (!gc)
-    pressure_viscous_forces<Kernel, Viscosity, true, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+    pressure_viscous_forces<Kernel, Viscosity, false, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
+  else if (!grads)
+    pressure_viscous_forces<Kernel, Viscosity, true, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
   else
-    pressure_viscous_forces<Kernel, Viscosity, true, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc);
+    pressure_viscous_forces<Kernel, Viscosity, true, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
+                                                            active_);
 }
 
 void Solver::apply_shifting(Real dt) {
@@ -464,6 +489,7 @@ void Solver::restore(Real time, long steps, long list_builds, long last_reorder_
   const Real radius = list_radius();
   grid_.build(ps_, params_.domain, radius);
   nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  active_.resize(ps_.size(), nl_.stride());
   pos_at_build_ = positions_at_build;
   std::copy(now.begin(), now.end(), ps_.pos.begin());
   travel_since_build_ = travel_since_build;
