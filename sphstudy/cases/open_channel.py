@@ -17,7 +17,8 @@ mode decays as exp(-pi^2 nu t / H^2), to 6e-4 by t_end) and L = 6 H keep the pre
 4 % of rho0 c^2. n counts particles across H. The run reports the profile error against the
 local exact profile in 4 H <= x <= 5 H, the pressure gradient over 2 H <= x <= 5 H against
 12 mu U / H^2 with U from the mean density there, the first pulse against the piston value, and
-the change of the particle count over the second half of the run.
+the change of the particle count over the second half of the run (the gradient and the count
+over the second half's 10 samples).
 """
 
 from __future__ import annotations
@@ -103,11 +104,14 @@ def run(n: int = 20, threads: int | None = None, numerics: Numerics | None = Non
         sim.advance_to(k * t_pulse / samples)
         near = section(sim, PULSE_X - 0.5 * dx / H, PULSE_X + 0.5 * dx / H)
         pulse = max(pulse, float(sim.pressure[near].mean() - P_BACK))
-    counts, times = [], []
+    counts, slopes = [], []
     for k in range(1, 21):
         sim.advance_to(t_pulse + k * (T_END - t_pulse) / 20)
         counts.append(int(sim.fluid.sum()))
-        times.append(sim.time)
+        if k > 10:  # the pressure gradient, averaged over the second half: the particles' pressure
+            # noise moves a single snapshot's fit by several per cent
+            sel = section(sim, 2.0, 5.0)
+            slopes.append(float(np.polyfit(sim.positions[sel, 0], sim.pressure[sel], 1)[0]))
     second_half = np.array(counts[10:])
     count_change = float(second_half.max() - second_half.min()) / float(second_half.mean())
     # Developed profile against the local exact one, in rows of one dx across the channel (the
@@ -124,7 +128,7 @@ def run(n: int = 20, threads: int | None = None, numerics: Numerics | None = Non
     particle_error = float(np.max(np.abs(du)) / (1.5 * U_local))
     # Pressure gradient: least-squares line through the particles' p(x) over 2 H <= x <= 5 H.
     sel = section(sim, 2.0, 5.0)
-    slope = float(np.polyfit(sim.positions[sel, 0], sim.pressure[sel], 1)[0])
+    slope = float(np.mean(slopes))
     U_grad = RHO0 * U_B / float(sim.density[sel].mean())
     grad_exact = -12.0 * MU * U_grad / H**2
     return ValidationResult(
@@ -132,7 +136,8 @@ def run(n: int = 20, threads: int | None = None, numerics: Numerics | None = Non
         metric="max over rows of one dx of |mean u - u_exact| / u_max in 4 H <= x <= 5 H at t_end (developed "
                "profile, local bulk speed)",
         error=profile_error, reference=REFERENCE, threads=sim.threads,
-        extra={"profile_error_max_particle": particle_error, "pressure_gradient_pa_per_m": slope, "pressure_gradient_exact_pa_per_m": grad_exact,
+        extra={"profile_error_max_particle": particle_error, "pressure_gradient_pa_per_m": slope,
+               "pressure_gradient_spread": float(np.std(slopes) / abs(np.mean(slopes))), "pressure_gradient_exact_pa_per_m": grad_exact,
                "pressure_gradient_error": abs(slope / grad_exact - 1.0),
                "first_pulse_pa": pulse, "piston_pulse_pa": piston_pressure(),
                "first_pulse_error": abs(pulse / piston_pressure() - 1.0),
