@@ -45,9 +45,10 @@ MACH, REYNOLDS = 0.15, 40.0
 U_B = MACH * C
 MU = RHO0 * U_B * H / REYNOLDS
 # A quarter of the dynamic pressure: the background pressure times the zeroth-order residue of
-# rows sliding past each other is a drag (Wang & Hu 2025; the poiseuille case): at n = 20 the
-# pressure gradient came out 11 % too steep with p_back = rho U_b^2, 1.0 % with a quarter of it,
-# 3.4 % with none (measured).
+# rows sliding past each other is a drag (Wang & Hu 2025; the poiseuille case). Single snapshots
+# at n = 20 gave the pressure gradient 11 % too steep with p_back = rho U_b^2, 1.0 % with a
+# quarter of it and 3.4 % with none; averaged over the second half it is 9 % with a quarter, so
+# that comparison was within the snapshots' 7 % scatter and the cause is still open.
 P_BACK = 0.25 * RHO0 * U_B**2
 T_END = 0.75 * H**2 / (MU / RHO0)  # 1.18 ms: the slowest viscous mode has decayed to exp(-0.75 pi^2)
 PULSE_X = 2.0  # x / H of the pulse probe
