@@ -104,3 +104,18 @@ def test_bad_scheme_is_refused(capsys):
     with pytest.raises(ValueError, match=r"Scheme.ramp_crossings = -1.0 is out of range: allowed \[0, 100\]"):
         Scheme("x", SCHEMES["quiet"].numerics, outlet="pressure", ramp_crossings=-1.0)
     assert math.isclose(SCHEMES["quiet"].crossing_time(34e-3), 1e-4)
+
+
+def test_open_channel_develops_the_poiseuille_profile():
+    # Gas at Mach 0.15 from a velocity inlet to the characteristic outlet, n = 10 across H
+    # (`sphstudy validate open_channel --n 10`: 5 s). Bounds at about twice the measured values:
+    # row-mean profile error 6.4 % (2.0 % at n = 20), pressure gradient 9.2 % too steep (9.0 %
+    # at n = 20, the cause still open; README), first pulse 13 % below the inviscid piston (the
+    # no-slip walls at Re = 40 take part of it), particle count range 1.6 %.
+    from sphstudy.cases import open_channel
+
+    r = open_channel.run(n=10, threads=2)
+    assert r.error < 0.13
+    assert r.extra["pressure_gradient_error"] < 0.2
+    assert r.extra["first_pulse_pa"] == pytest.approx(open_channel.piston_pressure(), rel=0.25)
+    assert r.extra["fluid_count_change_second_half"] < 0.03
