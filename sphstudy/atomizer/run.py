@@ -30,10 +30,10 @@ from .presets import Preset
 from .recorder import Recorder
 from .scene import AtomizerScene, build_atomizer_scene, inflow_velocity
 from .schemes import DEFAULT_SCHEME, ramp_factor, scheme as named_scheme
+from .snapshot import write_snapshot_png
 
 #: Least number of inflow updates over the ramp (see AtomizerRun.__init__).
 RAMP_UPDATES = 200
-from .snapshot import write_snapshot_png
 
 
 SNAPSHOT_FIELDS = ("pos", "vel", "p", "rho", "phase", "kind")
