@@ -56,7 +56,7 @@ def _cmd_validate(args) -> int:
     if overrides:
         options["numerics"] = dataclasses.replace(default_numerics(args.name), **overrides)
     if args.p_back is not None:
-        if args.name not in ("poiseuille", "couette", "taylor_green"):
+        if args.name not in ("poiseuille", "couette", "taylor_green", "mixing_layer"):
             print(f"sphstudy validate: error: --p-back is fixed by the {args.name} case", file=sys.stderr)
             return 2
         options["p_back"] = args.p_back
@@ -201,8 +201,11 @@ def _positive_float(text: str) -> float:
 def _cmd_run(args) -> int:
     from pathlib import Path
 
+    import dataclasses
+
     from .atomizer.presets import preset
     from .atomizer.run import AtomizerRun, RunError
+    from .atomizer.schemes import scheme as named_scheme
     from .cases.table import CASES
 
     if args.case not in CASES:
@@ -215,7 +218,13 @@ def _cmd_run(args) -> int:
                                         inflow_turbulence=args.inflow_turbulence)
         if args.frame_rate is None and p.frame_rate > p.sample_rate:
             p = p.replace(frame_rate=p.sample_rate)
-        run = AtomizerRun(args.case, p, Path(args.out), progress=not args.no_progress, scheme=args.scheme)
+        sch = named_scheme(args.scheme)
+        if args.p_back_over_dynamic is not None:
+            try:
+                sch = dataclasses.replace(sch, p_back_over_dynamic=args.p_back_over_dynamic)
+            except ValueError as exc:
+                raise RunError(f"--p-back-over-dynamic: {exc}") from None
+        run = AtomizerRun(args.case, p, Path(args.out), progress=not args.no_progress, scheme=sch)
         record = run.run(resume=args.resume)
     except RunError as exc:
         print(f"sphstudy run: error: {exc}", file=sys.stderr)
@@ -297,6 +306,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--scheme", default=DEFAULT_SCHEME, choices=list(SCHEMES),
                    help=f"open-flow scheme: 'paper' (constant-pressure outlet, impulsive start) or 'quiet' "
                    f"(non-reflecting outlet, inflow ramp); default {DEFAULT_SCHEME} (sphstudy/atomizer/schemes.py)")
+    r.add_argument("--p-back-over-dynamic", dest="p_back_over_dynamic", type=float,
+                   help="override: background pressure / (rho_g U_g^2) in (0, 100] (paper scheme 1, quiet 5)")
     r.add_argument("--out", default="results/runs", help="output folder (default results/runs)")
     r.add_argument("--resume", action="store_true", help="continue from OUT/CASE.checkpoint.npz if it exists")
     r.add_argument("--dx", type=_positive_float, help="override: particle spacing [m]")

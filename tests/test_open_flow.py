@@ -94,6 +94,10 @@ def test_quiet_scheme_starts_at_rest_and_paper_scheme_at_full_speed():
     assert gas_q.mu - gas_p.mu == pytest.approx(gas_p.rho0 * 0.01 * gas_p.c * dx / 8, rel=1e-12)
     assert quiet.scene.phases[1] == paper.scene.phases[1]
     assert quiet.scene.numerics == paper.scene.numerics
+    # The background pressure: the paper scheme's rho_g U_g^2 (PG6-PL6: 1.2 x 81.9^2 = 8.05 kPa),
+    # the quiet one's five times it.
+    assert paper.scene.p_back == pytest.approx(gas_p.rho0 * 81.9**2, rel=1e-3)
+    assert quiet.scene.p_back == pytest.approx(5 * paper.scene.p_back, rel=1e-12)
 
 
 def test_bad_scheme_is_refused(capsys):
@@ -103,7 +107,12 @@ def test_bad_scheme_is_refused(capsys):
         Scheme("x", SCHEMES["quiet"].numerics, outlet="open", ramp_crossings=1.0)
     with pytest.raises(ValueError, match=r"Scheme.ramp_crossings = -1.0 is out of range: allowed \[0, 100\]"):
         Scheme("x", SCHEMES["quiet"].numerics, outlet="pressure", ramp_crossings=-1.0)
+    with pytest.raises(ValueError, match=r"Scheme.p_back_over_dynamic = 0 is out of range: allowed \(0, 100\]"):
+        Scheme("x", SCHEMES["quiet"].numerics, outlet="pressure", ramp_crossings=1.0, p_back_over_dynamic=0)
     assert math.isclose(SCHEMES["quiet"].crossing_time(34e-3), 1e-4)
+    capsys.readouterr()
+    assert main(["run", "PG6", "--p-back-over-dynamic", "-1"]) == 2
+    assert "p_back_over_dynamic = -1.0 is out of range: allowed (0, 100]" in capsys.readouterr().err
 
 
 def test_open_channel_develops_the_poiseuille_profile():

@@ -29,7 +29,7 @@ from .inflow_turbulence import InflowTurbulence
 from .presets import Preset
 from .recorder import Recorder
 from .scene import AtomizerScene, build_atomizer_scene, inflow_velocity
-from .schemes import DEFAULT_SCHEME, ramp_factor, scheme as named_scheme
+from .schemes import DEFAULT_SCHEME, Scheme, ramp_factor, scheme as named_scheme
 from .snapshot import write_snapshot_png
 
 #: Least number of inflow updates over the ramp (see AtomizerRun.__init__).
@@ -63,14 +63,14 @@ class AtomizerRun:
     """One case at one preset, with its recorder, clock and checkpoints."""
 
     def __init__(self, case: str, preset: Preset, out: Path, progress: bool = True, numerics=None,
-                 scheme: str = DEFAULT_SCHEME):
+                 scheme: "str | Scheme" = DEFAULT_SCHEME):
         if case not in CASES:
             raise RunError(f"unknown case {case!r}: allowed {', '.join(CASES)}")
         preset.validate()
         self.case, self.preset, self.out = case, preset, Path(out)
         self.progress = progress
         try:
-            sch = named_scheme(scheme)
+            sch = scheme if isinstance(scheme, Scheme) else named_scheme(scheme)
         except ValueError as exc:
             raise RunError(f"--scheme: {exc}") from None
         self.built: AtomizerScene = build_atomizer_scene(case, preset.dx, numerics=numerics, scheme=sch)
@@ -126,7 +126,8 @@ class AtomizerRun:
             "mode_experiment": c.mode_experiment or "", "mode_paper_simulation": c.mode_paper_simulation or "",
             "parameters_json": json.dumps({"preset": dataclasses.asdict(self.preset),
                                            "numerics": dataclasses.asdict(s.numerics),
-                                           "slice_terms": dataclasses.asdict(s.slice_terms)}),
+                                           "slice_terms": dataclasses.asdict(s.slice_terms),
+                                           "scheme": dataclasses.asdict(self.built.scheme)}),
             "code_version": f"sphstudy {__version__}", "fingerprint": self.fingerprint(),
             "Conventions": "CF-1.8 (units and long names on every variable)",
         }

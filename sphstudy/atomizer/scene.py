@@ -25,10 +25,6 @@ from ..config import KIND_CODES, InflowSpec, Numerics, OpenBoundaries, OutletSpe
 from .nozzle import HOOP_LENGTH_DIAMETERS, Duct, NozzleGeometry, nozzle_geometry
 from .schemes import ATOMIZER_NUMERICS, DEFAULT_SCHEME, Scheme, scheme as named_scheme  # noqa: F401 (re-export)
 
-#: p_back / (rho_g U_g^2): the background pressure keeps the gas pressure positive where the
-#: jet's dynamic pressure lowers it (tensile instability), and no larger, because p_back times
-#: the kernel's zeroth-order error is a spurious force on the light gas.
-P_BACK_OVER_DYNAMIC = 1.0
 #: Least outward speed of outflow particles, as a fraction of the entrainment velocity.
 OUTLET_MIN_SPEED_RATIO = 0.1
 #: Length of the liquid jet already out of the nozzle at t = 0, in D_l: it spares the start-up
@@ -251,7 +247,7 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
     hi = positions.max(axis=0) + 2 * support
     hi[0] += 2 * support  # room for outflow particles between removals
     rho_g = gas.rho0
-    p_back = P_BACK_OVER_DYNAMIC * rho_g * c.U_gas**2
+    p_back = sch.p_back_over_dynamic * rho_g * c.U_gas**2
     nz = NOZZLES[c.nozzle]
     slice_terms = SliceTerms(hoop="paper" if liq is not None else "off", cylindrical_viscosity=True,
                              axis_y=0.0, x_origin=0.0, hoop_length=HOOP_LENGTH_DIAMETERS * nz["D_l"])

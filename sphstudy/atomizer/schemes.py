@@ -6,7 +6,8 @@ constant-pressure outlet at p_back, inflows at full speed from t = 0, no dissipa
 regularisation beyond Eq. 7); ``quiet`` replaces them with a non-reflecting, bidirectional
 outlet, an inflow ramp over several acoustic crossings of the cavity (so that the start-up
 pulse, about rho c U / 2 for an impulsive start, neither arises at full strength nor stays
-trapped in the cavity) and Monaghan's artificial viscosity in the gas.
+trapped in the cavity), Monaghan's artificial viscosity in the gas and a background pressure
+five times the paper-scheme's.
 ``sphstudy run --scheme NAME``.
 """
 
@@ -38,10 +39,20 @@ class Scheme:
     # viscosity is negligible at the particle scale (U dx / nu = 2,300 at dx = 0.4 mm) and
     # vanishes with h, so refining converges to the physical viscosity. 0: none (the paper).
     gas_artificial_viscosity: float = 0.0
+    # Background pressure p_back / (rho_g U_g^2) (Eq. 8; the paper gives no value). 1: the
+    # smallest that keeps the gas pressure positive where the jets' dynamic pressure lowers it.
+    # Larger values hold the particles more regular (the -2 p_back sum V_b grad W_ab of Eq. 9):
+    # measured on the mixing layer, whose growth rate rises towards the theory with p_back, and on
+    # the atomizer below.
+    p_back_over_dynamic: float = 1.0
 
     def __post_init__(self) -> None:
         if self.outlet not in OUTLETS:
             raise ValueError(f"Scheme.outlet = {self.outlet!r} is unknown: allowed {', '.join(OUTLETS)}")
+        if not (isinstance(self.p_back_over_dynamic, (int, float)) and math.isfinite(self.p_back_over_dynamic)
+                and 0 < self.p_back_over_dynamic <= 100):
+            raise ValueError(f"Scheme.p_back_over_dynamic = {self.p_back_over_dynamic!r} is out of range: "
+                             "allowed (0, 100]")
         for name in ("ramp_crossings", "outlet_relax_crossings", "gas_artificial_viscosity"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 100):
@@ -61,6 +72,10 @@ class Scheme:
 #: resolution, gas at rest: measured), while the plain sum keeps it below 1.2 m/s.
 ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
 
+# p_back = 5 rho_g U_g^2 in the quiet scheme (40 kPa for PG6, 0.29 rho_g c_g^2): at the demo
+# spacing over 1-3 ms it kept every gas pressure positive (lowest 21-23 kPa absolute against
+# -14 to -15 kPa at 1 rho_g U_g^2) and lowered the co-flow RMS of PL6 from 8.5 % to 7.6 % of U_g
+# (measured; the README's open-flow table).
 # No particle shifting in the quiet scheme: with A = 2 (zeroed beside walls and buffers, and in
 # the ducts) the gas of PG6 was quieter still (co-flow RMS 3.7 % of U_g against 4.7 %, no
 # negative pressure), but PL6 and AG6 blew up in their gas slots at 0.55-0.93 ms at the smoke
@@ -68,7 +83,8 @@ ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
 # README's open-flow table).
 SCHEMES = {s.name: s for s in (
     Scheme("paper", ATOMIZER_NUMERICS, outlet="pressure", ramp_crossings=0.0),
-    Scheme("quiet", ATOMIZER_NUMERICS, outlet="characteristic", ramp_crossings=4.0, gas_artificial_viscosity=0.01),
+    Scheme("quiet", ATOMIZER_NUMERICS, outlet="characteristic", ramp_crossings=4.0, gas_artificial_viscosity=0.01,
+           p_back_over_dynamic=5.0),
 )}
 DEFAULT_SCHEME = "quiet"
 

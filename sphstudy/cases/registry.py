@@ -23,6 +23,7 @@ VALIDATION_CASES = {
     "rayleigh_plateau": ("rayleigh_plateau", 8, "particles across the column radius"),
     "outlet_reflection": ("outlet_reflection", 10, "particles across the pulse width"),
     "open_channel": ("open_channel", 20, "particles across the channel height"),
+    "mixing_layer": ("mixing_layer", 10, "particles across the layer's thickness delta"),
 }
 
 
