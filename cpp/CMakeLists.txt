@@ -16,6 +16,12 @@ option(SPHSTUDY_NATIVE "Optimise for the building machine (-march=native)" ON)
 if(SPHSTUDY_NATIVE)
   list(APPEND SPHSTUDY_CORE_FLAGS -march=native)
 endif()
+# The vector pair loops (simd.hpp) are compiled where the target has AVX-512 or AVX2; OFF keeps
+# the scalar loops on any target (for comparisons).
+option(SPHSTUDY_SIMD "Vector pair loops where the target has AVX2 or AVX-512" ON)
+if(NOT SPHSTUDY_SIMD)
+  list(APPEND SPHSTUDY_CORE_FLAGS -DSPHCORE_NO_SIMD)
+endif()
 target_compile_options(sphcore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:${SPHSTUDY_CORE_FLAGS}>)
 
 pybind11_add_module(_core

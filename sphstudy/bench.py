@@ -139,8 +139,11 @@ def bench_metadata() -> dict:
     try:
         from . import _build_info as bi
 
+        from . import _core
+
         build = {"commit": bi.COMMIT, "dirty": bi.DIRTY, "compiler": bi.COMPILER, "build_type": bi.BUILD_TYPE,
-                 "core_flags": bi.CORE_FLAGS, "native": bi.NATIVE}
+                 "core_flags": bi.CORE_FLAGS, "native": bi.NATIVE,
+                 "simd_bits": _core.simd_bits() if hasattr(_core, "simd_bits") else None}
     except ImportError:  # a core built before build facts were recorded
         build = {"commit": None}
     return {

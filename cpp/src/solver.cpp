@@ -12,6 +12,8 @@
 
 namespace sphcore {
 
+int simd_bits() { return SPHCORE_SIMD; }
+
 namespace {
 const char* kind_name(std::int32_t k) {
   switch (static_cast<Kind>(k)) {
@@ -88,7 +90,7 @@ Real Solver::smoothing_length() const {
 std::size_t Solver::bytes_per_particle() const {
   // Particle fields, the ghost velocity of walls, the cell grid (index and sorted order) and
   // the neighbour list.
-  return ps_.bytes_per_particle() + 2 * sizeof(Real) + 2 * sizeof(Index) + nl_.bytes_per_particle() +
+  return ps_.bytes_per_particle() + 2 * sizeof(Real) + grid_.bytes_per_particle() + nl_.bytes_per_particle() +
          active_.bytes_per_particle() + (cyl_deferred_.empty() ? 0 : 2 * sizeof(Real));
 }
 

@@ -46,10 +46,12 @@ struct PeriodicWrap {
   explicit PeriodicWrap(const Domain& d)
       : px(d.periodic_x), py(d.periodic_y), Lx(d.length_x()), hLx(0.5 * d.length_x()), Ly(d.length_y()),
         hLy(0.5 * d.length_y()) {}
-  void operator()(Real& dx, Real& dy) const {
+  // T: Real, or a vector of lanes (simd.hpp).
+  template <class T>
+  void operator()(T& dx, T& dy) const {
     // The flags are the same for every pair of a scene: these branches predict perfectly.
-    if (px) dx = (dx - select_gt(dx, hLx, Lx)) + select_gt(-hLx, dx, Lx);
-    if (py) dy = (dy - select_gt(dy, hLy, Ly)) + select_gt(-hLy, dy, Ly);
+    if (px) dx = (dx - select_gt(dx, T(hLx), T(Lx))) + select_gt(T(-hLx), dx, T(Lx));
+    if (py) dy = (dy - select_gt(dy, T(hLy), T(Ly))) + select_gt(T(-hLy), dy, T(Ly));
   }
 };
 

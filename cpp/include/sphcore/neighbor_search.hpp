@@ -26,6 +26,13 @@ class CellGrid {
   int cell_x(Real x) const;
   int cell_y(Real y) const;
   const Domain& domain() const { return domain_; }
+  // The particles' positions, groups and kinds in cell order (entry s is particle sorted()[s]),
+  // so that the list build streams through a cell instead of gathering.
+  const Real* sorted_x() const { return sx_.data(); }
+  const Real* sorted_y() const { return sy_.data(); }
+  const std::int32_t* sorted_group() const { return sg_.data(); }
+  const std::int32_t* sorted_kind() const { return sk_.data(); }
+  std::size_t bytes_per_particle() const { return 2 * sizeof(Index) + 2 * sizeof(Real) + 2 * sizeof(std::int32_t); }
   // Calls f(cell) for the 3x3 block of cells around (cx, cy), wrapped where the domain is
   // periodic and clipped where it is not.
   template <class F>
@@ -54,6 +61,8 @@ class CellGrid {
   int nx_ = 0, ny_ = 0;
   Real cell_w_ = 1.0, cell_h_ = 1.0;
   std::vector<Index> cell_start_, sorted_, cell_index_;
+  std::vector<Real> sx_, sy_;
+  std::vector<std::int32_t> sg_, sk_;
 };
 
 class NeighborList {
@@ -71,6 +80,9 @@ class NeighborList {
   Index count(Index i) const { return count_[i]; }
   const Index* begin(Index i) const { return &index_[static_cast<std::size_t>(i) * stride_]; }
   int stride() const { return stride_; }
+  // Row i starts at index_data() + i * stride(); count_data()[i] entries are used.
+  const Index* index_data() const { return index_.data(); }
+  const Index* count_data() const { return count_.data(); }
   double mean_count() const;
   std::size_t bytes_per_particle() const { return (stride_ + 1) * sizeof(Index); }
   void set_initial_stride(int s) { stride_ = s; }
@@ -97,6 +109,9 @@ class ActivePairs {
   std::uint64_t* row(Index i) { return &bits_[static_cast<std::size_t>(i) * words_]; }
   const std::uint64_t* row(Index i) const { return &bits_[static_cast<std::size_t>(i) * words_]; }
   std::size_t bytes_per_particle() const { return words_ * sizeof(std::uint64_t); }
+  // Row i starts at data() + i * words().
+  std::uint64_t* data() { return bits_.data(); }
+  const std::uint64_t* data() const { return bits_.data(); }
 
  private:
   int words_ = 0;

@@ -8,8 +8,10 @@
 namespace sphcore::terms {
 
 // dW_r = (1/r) dW/dr at r_ab; (dx, dy) = r_a - r_b, so grad_a W_ab = (dx, dy) dW_r.
-inline void pressure_gradient(Real Vb, Real pa, Real pb, Real dW_r, Real dx, Real dy, Real& fx, Real& fy) {
-  const Real s = -Vb * (pa + pb) * dW_r;  // Eq. 7
+// T: Real, or a vector of lanes (simd.hpp).
+template <class T>
+inline void pressure_gradient(T Vb, T pa, T pb, T dW_r, T dx, T dy, T& fx, T& fy) {
+  const T s = -Vb * (pa + pb) * dW_r;  // Eq. 7
   fx += s * dx;
   fy += s * dy;
 }

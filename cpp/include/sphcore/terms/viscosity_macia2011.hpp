@@ -22,11 +22,22 @@ inline Real harmonic_viscosity(Real mu_a, Real mu_b) {
   return s > 0 ? 2.0 * mu_a * mu_b / s : 0.0;
 }
 
-inline void viscosity_macia2011(Real K, Real Vb, Real mu_bar, Real eta2, Real dW_r, Real dx, Real dy,
-                                Real dux, Real duy, Real& fx, Real& fy) {
-  const Real r2 = dx * dx + dy * dy;
+// T: Real, or a vector of lanes (simd.hpp).
+template <class T>
+inline void viscosity_macia2011(Real K, T Vb, T mu_bar, Real eta2, T dW_r, T dx, T dy, T dux, T duy, T& fx, T& fy) {
+  const T r2 = dx * dx + dy * dy;
   // Eq. 7, multiplied in the order the compiler chose when it was free to reassociate.
-  const Real s = ((dot2(dux, dx, duy, dy) * Vb) * (mu_bar * K)) / (r2 + eta2) * dW_r;  // Eq. 7
+  const T s = ((dot2(dux, dx, duy, dy) * Vb) * (mu_bar * K)) / (r2 + eta2) * dW_r;  // Eq. 7
+  fx += s * dx;
+  fy += s * dy;
+}
+
+// The same with inv_den = 1 / (r_ab^2 + eta^2) given (the vector force pass shares one divide
+// between it and the kernel gradient's 1/r).
+template <class T>
+inline void viscosity_macia2011_inv(Real K, T Vb, T mu_bar, T inv_den, T dW_r, T dx, T dy, T dux, T duy, T& fx,
+                                    T& fy) {
+  const T s = (((dot2(dux, dx, duy, dy) * Vb) * (mu_bar * K)) * inv_den) * dW_r;  // Eq. 7
   fx += s * dx;
   fy += s * dy;
 }

@@ -10,10 +10,20 @@
 
 namespace sphcore::terms {
 
-inline void viscosity_morris1997(Real Vb, Real mu_bar, Real eta2, Real dW_r, Real dx, Real dy, Real dux, Real duy,
-                                 Real& fx, Real& fy) {
-  const Real r2 = dx * dx + dy * dy;
-  const Real s = 2.0 * Vb * mu_bar * r2 * dW_r / (r2 + eta2);  // r . grad W = r^2 dW_r
+// T: Real, or a vector of lanes (simd.hpp).
+template <class T>
+inline void viscosity_morris1997(T Vb, T mu_bar, Real eta2, T dW_r, T dx, T dy, T dux, T duy, T& fx, T& fy) {
+  const T r2 = dx * dx + dy * dy;
+  const T s = 2.0 * Vb * mu_bar * r2 * dW_r / (r2 + eta2);  // r . grad W = r^2 dW_r
+  fx += s * dux;
+  fy += s * duy;
+}
+
+// The same with inv_den = 1 / (r_ab^2 + eta^2) given (see viscosity_macia2011_inv).
+template <class T>
+inline void viscosity_morris1997_inv(T Vb, T mu_bar, T inv_den, T dW_r, T dx, T dy, T dux, T duy, T& fx, T& fy) {
+  const T r2 = dx * dx + dy * dy;
+  const T s = (2.0 * Vb * mu_bar * r2 * dW_r) * inv_den;
   fx += s * dux;
   fy += s * duy;
 }
