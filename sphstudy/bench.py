@@ -66,22 +66,30 @@ def run_bench(n: int = 200, steps: int = 50, repeats: int = 3, threads: int | No
 
 
 def run_atomizer_bench(cases: tuple[str, ...] = ("PG6", "PL6"), dx: float = 0.3e-3, steps: int = 200,
-                       repeats: int = 3, threads: int | None = None, warmup: int = 20) -> dict:
+                       repeats: int = 3, threads: int | None = None, warmup: int = 20,
+                       schemes: tuple[str, ...] = ()) -> dict:
     """Particle-steps per second of atomizer scenes at one resolution, timed in turn
     (interleaved repeats, so that a noisy machine affects every case alike). The default pair
     compares a gas-only case (one phase: no surface tension, no hoop term, the single-phase
-    force pass) with the same nozzle and flow carrying the liquid and every term."""
+    force pass) with the same nozzle and flow carrying the liquid and every term.
+    `schemes`: time each case under each named open-flow scheme (keys CASE/SCHEME), so that
+    what a scheme's options cost is measured in the same interleaved run; empty: the default."""
     import resource
 
     from .atomizer.scene import build_atomizer_scene
+    from .atomizer.schemes import DEFAULT_SCHEME, SCHEMES
 
     if steps < 1 or repeats < 1:
         raise ValueError("steps and repeats must be >= 1")
-    sims = {c: Simulation(build_atomizer_scene(c, dx).scene, threads=threads) for c in cases}
+    bad = [s for s in schemes if s not in SCHEMES]
+    if bad:
+        raise ValueError(f"unknown scheme {bad[0]!r}: allowed {', '.join(SCHEMES)}")
+    runs = [(c, s, f"{c}/{s}" if schemes else c) for c in cases for s in (schemes or (DEFAULT_SCHEME,))]
+    sims = {key: Simulation(build_atomizer_scene(c, dx, scheme=s).scene, threads=threads) for c, s, key in runs}
     for sim in sims.values():
         sim.step(warmup)
-    times = {c: [] for c in cases}
-    particles = {c: [] for c in cases}
+    times = {c: [] for c in sims}
+    particles = {c: [] for c in sims}
     for _ in range(repeats):
         for c, sim in sims.items():
             n0 = sim.n_particles

@@ -80,7 +80,13 @@ def _cmd_bench(args) -> int:
             print(f"sphstudy bench: error: --cases: unknown {', '.join(bad) or '(none given)'}; allowed: "
                   f"{', '.join(CASES)}", file=sys.stderr)
             return 2
-        record = run_atomizer_bench(names, dx=args.dx, steps=args.steps, repeats=args.repeats, threads=args.threads)
+        schemes = tuple(x for x in (args.schemes or "").split(",") if x)
+        try:
+            record = run_atomizer_bench(names, dx=args.dx, steps=args.steps, repeats=args.repeats,
+                                        threads=args.threads, schemes=schemes)
+        except ValueError as exc:
+            print(f"sphstudy bench: error: --schemes: {exc}", file=sys.stderr)
+            return 2
         if args.record:
             from .bench import write_record
 
@@ -90,7 +96,7 @@ def _cmd_bench(args) -> int:
             print(json.dumps(record, default=_json_default))
         else:
             for c, r in record["cases"].items():
-                print(f"{c:<6} {r['particles']:>8d} particles  {r['particle_steps_per_s'] / 1e6:6.3f} M particle-steps/s "
+                print(f"{c:<12} {r['particles']:>8d} particles  {r['particle_steps_per_s'] / 1e6:6.3f} M particle-steps/s "
                       f"(median of {args.repeats}, {record['threads']} threads, dx = {args.dx:g} m)")
             print(f"peak RSS {record['peak_rss_mib']:.0f} MiB")
         return 0
@@ -270,6 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--kernel", choices=KERNELS, default="quintic")
     b.add_argument("--cases", help="atomizer scenes instead, e.g. PG6,PL6 (timed in turn)")
     b.add_argument("--dx", type=_positive_float, default=0.3e-3, help="particle spacing of --cases [m] (default 3e-4)")
+    b.add_argument("--schemes", help="with --cases: time each case under each open-flow scheme, e.g. paper,quiet")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument("--record", metavar="DIR", help="also write the result as JSON with the command, commit, CPU, "
                    "compiler flags, threads and date into DIR (e.g. results/bench)")

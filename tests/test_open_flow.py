@@ -113,6 +113,8 @@ def test_bad_scheme_is_refused(capsys):
     capsys.readouterr()
     assert main(["run", "PG6", "--p-back-over-dynamic", "-1"]) == 2
     assert "p_back_over_dynamic = -1.0 is out of range: allowed (0, 100]" in capsys.readouterr().err
+    assert main(["bench", "--cases", "PG6", "--schemes", "paper,nope"]) == 2
+    assert "unknown scheme 'nope': allowed paper, quiet" in capsys.readouterr().err
 
 
 def test_open_channel_develops_the_poiseuille_profile():
