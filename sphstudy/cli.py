@@ -320,6 +320,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("analyze", help="analyse a probe file (see `sphstudy analyze --help`)", add_help=False)
     sub.add_parser("gas-quality", help="noise, drain and pressure of a run's gas (see `sphstudy gas-quality --help`)",
                    add_help=False)
+    sub.add_parser("kill-test", help="SIGKILL a short run at random moments, resume it, compare with an "
+                   "uninterrupted run (see `sphstudy kill-test --help`)", add_help=False)
     return parser
 
 
@@ -331,6 +333,10 @@ def main(argv: list[str] | None = None) -> int:
         from .atomizer.gas_quality import main as gas_quality_main
 
         return gas_quality_main(argv[1:])
+    if argv and argv[0] == "kill-test":
+        from .atomizer.kill_test import main as kill_test_main
+
+        return kill_test_main(argv[1:])
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -20,7 +20,10 @@ optional, camera images
                               ``pixel_size_x_m`` and ``pixel_size_y_m`` (metres)
 
 Every variable must be finite (no NaN/inf).  Violations raise
-:class:`ProbeSchemaError`, which names the variable at fault.
+:class:`ProbeSchemaError`, which names the variable at fault; a file that cannot be read
+(torn, not netCDF, or a variable failing its Fletcher-32 checksum, which ``sphstudy run``
+writes on every variable) names ``'file'``.  A byte altered in a file without checksums
+cannot be told from data, unless it breaks a rule above.
 """
 
 from __future__ import annotations
@@ -84,8 +87,9 @@ def load_probes(
         # "seconds since ..." into dates and plain "seconds" into timedeltas.
         with xr.open_dataset(path, decode_times=False, decode_timedelta=False) as opened:
             dataset = opened.load()
-    except (OSError, ValueError) as exc:  # not netCDF / no engine can read it
-        raise ProbeSchemaError("file", f"cannot read {path} as netCDF ({exc})") from exc
+    except (OSError, ValueError, RuntimeError) as exc:  # not netCDF / no engine / HDF error (checksum)
+        reason = " ".join(str(exc).split())  # one line: some readers' messages span several
+        raise ProbeSchemaError("file", f"cannot read {path} as netCDF ({reason})") from exc
     return validate_probes(dataset, min_frequency_hz=min_frequency_hz, sampling_rtol=sampling_rtol)
 
 

@@ -6,7 +6,11 @@ Outputs in the output folder:
   CASE.png             the final state (liquid red, gas coloured by speed)
   CASE_particles.nc    full particle snapshots, when the preset's snapshot_rate > 0
   CASE.checkpoint.npz  the last checkpoint (kept after the run; --resume continues from it)
-Every file is written to a temporary name and renamed, so a killed run never leaves a torn file.
+Every file is written to a temporary name and renamed, so a killed run never leaves a torn file;
+the netCDF files carry a Fletcher-32 checksum per variable, so one altered afterwards fails its
+read (``sphstudy analyze`` exits 2) instead of giving altered values. A checkpoint that cannot be
+read whole (torn, altered: each member's CRC, or not a checkpoint) is moved to
+CASE.corrupt-checkpoint.npz and the run starts from t = 0.
 """
 
 from __future__ import annotations
@@ -43,10 +47,20 @@ class RunError(ValueError):
     """Bad input to a run, found before it starts."""
 
 
+class CheckpointError(Exception):
+    """A checkpoint that cannot be read whole (truncated, corrupt, or not a checkpoint)."""
+
+
 def _atomic_write(path: Path, write) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
     write(tmp)
     os.replace(tmp, path)
+
+
+def checksummed(ds) -> dict:
+    """netCDF encoding with a Fletcher-32 checksum on every numeric variable: a byte altered on
+    disk then fails the read (HDF error) instead of changing a value silently."""
+    return {v: {"fletcher32": True} for v in list(ds.data_vars) + list(ds.coords) if ds[v].dtype.kind in "iufb"}
 
 
 def check_output_dir(out: Path) -> None:
@@ -174,21 +188,57 @@ class AtomizerRun:
         _atomic_write(self.paths["checkpoint"], write)
 
     def load_checkpoint(self):
+        """(Simulation, next sample) from the checkpoint; (None, 0) for another run's checkpoint.
+
+        Raises CheckpointError when the file cannot be read whole (truncated, corrupt, not a
+        checkpoint): every part is read and checked before any of it is used, so the recorder and
+        the snapshots are untouched then and the run can start afresh.
+        """
+        import zipfile
+
         from ..simulation import Simulation
 
-        with np.load(self.paths["checkpoint"], allow_pickle=False) as z:
-            if str(z["fingerprint"]) != self.fingerprint():
-                return None, 0
-            state = {k[4:]: z[k] for k in z.files if k.startswith("sim_")}
-            self.recorder.load({k: z[k] for k in z.files if k.startswith("rec_")})
-            next_sample = int(z["next_sample"])
-            if "snap_time" in z.files:
-                bounds = np.concatenate([[0], np.cumsum(z["snap_count"])])
-                fields = {k: z[f"snap_{k}"] for k in SNAPSHOT_FIELDS}
-                self.snapshots = [{"time": float(t), **{k: v[a:b] for k, v in fields.items()}}
-                                  for t, a, b in zip(z["snap_time"], bounds[:-1], bounds[1:])]
-            self.wall_before = float(z["wall_s_before"])
-        return Simulation(self.built.scene, threads=self.preset.threads, state=state), next_sample
+        path = self.paths["checkpoint"]
+        try:
+            with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
+                files = set(z.files)
+                missing = {"fingerprint", "next_sample", "wall_s_before"} - files
+                if missing:
+                    raise CheckpointError(f"not a checkpoint of sphstudy run: no {', '.join(sorted(missing))}")
+                if str(z["fingerprint"]) != self.fingerprint():
+                    return None, 0
+                # Every member is read here: a torn or altered file fails its CRC now.
+                contents = {k: z[k] for k in files}
+        except CheckpointError:
+            raise
+        except (OSError, ValueError, EOFError, KeyError, TypeError, AttributeError, zipfile.BadZipFile) as exc:
+            raise CheckpointError(f"{type(exc).__name__}: {exc}") from None
+        state = {k[4:]: v for k, v in contents.items() if k.startswith("sim_")}
+        rec = {k: v for k, v in contents.items() if k.startswith("rec_")}
+        next_sample = int(contents["next_sample"])
+        if not 0 < next_sample <= self.n_samples:
+            raise CheckpointError(f"next sample {next_sample} outside 1..{self.n_samples}")
+        needed = {f"rec_{k}" for k in self.recorder.data} | {"sim_pos", "sim_time"}
+        if needed - contents.keys():
+            raise CheckpointError(f"missing {', '.join(sorted(needed - contents.keys()))}")
+        if len(rec["rec_time"]) != next_sample:
+            raise CheckpointError(f"{len(rec['rec_time'])} samples recorded against next sample {next_sample}")
+        snapshots = []
+        if "snap_time" in contents:
+            bounds = np.concatenate([[0], np.cumsum(contents["snap_count"])])
+            fields = {k: contents[f"snap_{k}"] for k in SNAPSHOT_FIELDS}
+            if any(len(v) != bounds[-1] for v in fields.values()):
+                raise CheckpointError("snapshot fields of unequal length")
+            snapshots = [{"time": float(t), **{k: v[a:b] for k, v in fields.items()}}
+                         for t, a, b in zip(contents["snap_time"], bounds[:-1], bounds[1:])]
+        try:
+            sim = Simulation(self.built.scene, threads=self.preset.threads, state=state)
+        except Exception as exc:  # noqa: BLE001 -- any failure to rebuild the state: start afresh
+            raise CheckpointError(f"state cannot be restored ({type(exc).__name__}: {exc})") from None
+        self.recorder.load(rec)
+        self.snapshots = snapshots
+        self.wall_before = float(contents["wall_s_before"])
+        return sim, next_sample
 
     # --- the run --------------------------------------------------------------------------
     def run(self, resume: bool = False) -> dict:
@@ -199,17 +249,26 @@ class AtomizerRun:
         self.wall_before = 0.0
         sim, k0 = None, 0
         if resume and self.paths["checkpoint"].exists():
-            sim, k0 = self.load_checkpoint()
-            if sim is None:
-                # Another run's checkpoint (other case, preset, resolution, duration or code):
-                # set aside, not deleted, and this run starts from t = 0.
-                stale = self.paths["checkpoint"].with_name(f"{self.case}.stale-checkpoint.npz")
-                os.replace(self.paths["checkpoint"], stale)
-                print(f"sphstudy run: {self.paths['checkpoint']} was written with other parameters; moved to "
-                      f"{stale.name}, starting from t = 0", file=sys.stderr)
+            try:
+                sim, k0 = self.load_checkpoint()
+            except CheckpointError as exc:
+                # Set aside for inspection, not deleted; completed outputs are left as they are
+                # (each is replaced only when this run writes its own, atomically, at the end).
+                bad = self.paths["checkpoint"].with_name(f"{self.case}.corrupt-checkpoint.npz")
+                os.replace(self.paths["checkpoint"], bad)
+                print(f"sphstudy run: {self.paths['checkpoint']} cannot be read ({exc}); moved to {bad.name}, "
+                      f"starting from t = 0", file=sys.stderr)
             else:
-                print(f"sphstudy run: resuming {self.case} from {self.paths['checkpoint']} at sample {k0} "
-                      f"(t = {sim.time * 1e3:.4g} ms, step {sim.steps})", file=sys.stderr)
+                if sim is None:
+                    # Another run's checkpoint (other case, preset, resolution, duration or code):
+                    # set aside, not deleted, and this run starts from t = 0.
+                    stale = self.paths["checkpoint"].with_name(f"{self.case}.stale-checkpoint.npz")
+                    os.replace(self.paths["checkpoint"], stale)
+                    print(f"sphstudy run: {self.paths['checkpoint']} was written with other parameters; moved to "
+                          f"{stale.name}, starting from t = 0", file=sys.stderr)
+                else:
+                    print(f"sphstudy run: resuming {self.case} from {self.paths['checkpoint']} at sample {k0} "
+                          f"(t = {sim.time * 1e3:.4g} ms, step {sim.steps})", file=sys.stderr)
         if sim is None:
             sim, k0 = Simulation(self.built.scene, threads=self.preset.threads), 0
         self.n_particles_start = sim.n_particles
@@ -281,7 +340,7 @@ class AtomizerRun:
         attrs["status"] = status
         attrs.update(extra or {})
         ds = self.recorder.dataset(attrs, [p.name for p in self.built.scene.phases])
-        _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, format="NETCDF4"))
+        _atomic_write(path, lambda tmp: ds.to_netcdf(tmp, format="NETCDF4", encoding=checksummed(ds)))
 
     def _snapshot(self, sim) -> dict:
         return {"time": sim.time, "pos": np.array(sim.positions), "vel": np.array(sim.velocities),
@@ -308,7 +367,8 @@ class AtomizerRun:
             coords={"snapshot_time": ("snapshot", np.array([s["time"] for s in self.snapshots]),
                                       {"units": "s", "long_name": "simulated time"})},
             attrs=self.attrs())
-        _atomic_write(self.paths["particles"], lambda tmp: ds.to_netcdf(tmp, format="NETCDF4"))
+        _atomic_write(self.paths["particles"],
+                      lambda tmp: ds.to_netcdf(tmp, format="NETCDF4", encoding=checksummed(ds)))
 
     def _write_png(self, sim) -> None:
         c = self.built.case
