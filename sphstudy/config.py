@@ -17,22 +17,59 @@ VISCOSITY_MEANS = ("density_weighted", "harmonic")
 INTERFACE_PRESSURES = ("density_weighted", "sum")
 LATTICES = ("square", "hex")
 KIND_CODES = {"fluid": 0, "wall": 1, "slip_wall": 2, "inflow": 3, "outflow": 4}
+#: Most cells (one kernel support wide) the neighbour search's grid may have over a domain:
+#: 1e8 cells of 8-byte heads, 0.8 GB, far beyond any scene here (the quick atomizer preset's
+#: has 6e4).
+MAX_CELLS = 1e8
 
 
 def _check_range(owner: str, name: str, value: float, lo: float | None = None, hi: float | None = None,
                  lo_open: bool = False, unit: str = "") -> None:
     """Raise ValueError naming ``owner.name`` if value is not finite or outside [lo, hi]."""
-    bad = not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(float(value)))
+    bad = not (isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, (bool, np.bool_))
+               and math.isfinite(float(value)))
     if not bad and lo is not None:
         bad = value <= lo if lo_open else value < lo
     if not bad and hi is not None:
         bad = value > hi
     if bad:
-        left = "(" if lo_open else "["
+        left = "(" if lo_open or lo is None else "["
+        right = ")" if hi is None else "]"
         lo_s = "-inf" if lo is None else f"{lo:g}"
         hi_s = "inf" if hi is None else f"{hi:g}"
         u = f" {unit}" if unit else ""
-        raise ValueError(f"{owner}.{name} = {value!r}{u} is out of range: allowed {left}{lo_s}, {hi_s}]{u}")
+        raise ValueError(f"{owner}.{name} = {value!r}{u} is out of range: allowed {left}{lo_s}, {hi_s}{right}{u} "
+                         "(finite)")
+
+
+def _check_pair(owner: str, name: str, value, unit: str = "") -> None:
+    """Raise ValueError unless value is a pair of finite numbers."""
+    if not (isinstance(value, (tuple, list, np.ndarray)) and len(value) == 2):
+        raise ValueError(f"{owner}.{name} = {value!r} must be a pair (x, y){' in ' + unit if unit else ''}")
+    for d in range(2):
+        _check_range(owner, f"{name}[{d}]", value[d], unit=unit)
+
+
+def _check_unit_vector(owner: str, name: str, value) -> None:
+    _check_pair(owner, name, value)
+    length = math.hypot(float(value[0]), float(value[1]))
+    if abs(length - 1.0) > 1e-6:
+        raise ValueError(f"{owner}.{name} = {tuple(value)!r} must be a unit vector: its length is {length:g}, "
+                         "allowed 1 (within 1e-6)")
+
+
+def _check_int(owner: str, name: str, value, lo: int | None = None, hi: int | None = None) -> None:
+    """Raise ValueError unless value is a whole number (int, not bool) in [lo, hi]."""
+    if not isinstance(value, (int, np.integer)) or isinstance(value, (bool, np.bool_)):
+        lo_s = "-inf" if lo is None else lo
+        hi_s = "inf" if hi is None else hi
+        raise ValueError(f"{owner}.{name} = {value!r} must be a whole number: allowed integers in [{lo_s}, {hi_s}]")
+    _check_range(owner, name, value, lo, hi)
+
+
+def _check_name(owner: str, value) -> None:
+    if not isinstance(value, str) or not value:
+        raise ValueError(f"{owner}.name = {value!r} must be a non-empty string")
 
 
 @dataclass(frozen=True)
@@ -48,8 +85,7 @@ class Phase:
 
     def __post_init__(self) -> None:
         owner = f"Phase({self.name!r})"
-        if not self.name:
-            raise ValueError("Phase.name must be a non-empty string")
+        _check_name("Phase", self.name)
         _check_range(owner, "rho0", self.rho0, 0, None, lo_open=True, unit="kg/m^3")
         _check_range(owner, "c", self.c, 0, None, lo_open=True, unit="m/s")
         _check_range(owner, "mu", self.mu, 0, None, unit="Pa s")
@@ -107,7 +143,7 @@ class Numerics:
             _check_range("Numerics", name, getattr(self, name), 0.0, 10.0, lo_open=True)
         _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
         _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
-        _check_range("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)
+        _check_int("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)
         _check_range("Numerics", "max_speed", self.max_speed, 0.0, None, unit="m/s")
 
 
@@ -138,6 +174,8 @@ class SliceTerms:
 
     def __post_init__(self) -> None:
         _check_range("SliceTerms", "axis_damping_over_dx", self.axis_damping_over_dx, 0.0, 10.0, lo_open=True)
+        if not isinstance(self.cylindrical_viscosity, (bool, np.bool_)):
+            raise ValueError(f"SliceTerms.cylindrical_viscosity = {self.cylindrical_viscosity!r} must be True or False")
         if self.hoop not in HOOP_FORMS:
             raise ValueError(f"SliceTerms.hoop = {self.hoop!r} is unknown: allowed {', '.join(HOOP_FORMS)}")
         _check_range("SliceTerms", "axis_y", self.axis_y, unit="m")
@@ -155,6 +193,12 @@ class InflowSpec:
     origin: tuple[float, float]
     direction: tuple[float, float]
     length: float
+
+    def __post_init__(self) -> None:
+        _check_int("InflowSpec", "group", self.group, 0, None)
+        _check_pair("InflowSpec", "origin", self.origin, "m")
+        _check_unit_vector("InflowSpec", "direction", self.direction)
+        _check_range("InflowSpec", "length", self.length, 0.0, None, lo_open=True, unit="m")
 
 
 @dataclass(frozen=True)
@@ -176,8 +220,12 @@ class OutletSpec:
     relax_time: float = 0.0
 
     def __post_init__(self) -> None:
+        _check_pair("OutletSpec", "origin", self.origin, "m")
+        _check_unit_vector("OutletSpec", "direction", self.direction)
         _check_range("OutletSpec", "length", self.length, 0.0, None, lo_open=True, unit="m")
         _check_range("OutletSpec", "min_speed", self.min_speed, 0.0, None, unit="m/s")
+        if not isinstance(self.characteristic, (bool, np.bool_)):
+            raise ValueError(f"OutletSpec.characteristic = {self.characteristic!r} must be True or False")
         if self.characteristic:
             _check_range("OutletSpec", "relax_time", self.relax_time, 0.0, None, lo_open=True, unit="s")
 
@@ -190,6 +238,15 @@ class OpenBoundaries:
     inflows: tuple[InflowSpec, ...] = ()
     outlet: OutletSpec | None = None
     release_x: float = math.inf
+
+    def __post_init__(self) -> None:
+        if not all(isinstance(b, InflowSpec) for b in self.inflows):
+            raise ValueError(f"OpenBoundaries.inflows = {self.inflows!r} must be InflowSpec objects")
+        if self.outlet is not None and not isinstance(self.outlet, OutletSpec):
+            raise ValueError(f"OpenBoundaries.outlet = {self.outlet!r} must be an OutletSpec or None")
+        if not (isinstance(self.release_x, (int, float, np.floating, np.integer)) and not math.isnan(self.release_x)
+                and self.release_x != -math.inf):
+            raise ValueError(f"OpenBoundaries.release_x = {self.release_x!r} m is out of range: allowed (-inf, inf] m")
 
 
 @dataclass(frozen=True, eq=False)
@@ -231,9 +288,20 @@ class Scene:
 
     def validate(self) -> None:
         o = f"Scene({self.name!r})"
+        _check_name("Scene", self.name)
         _check_range(o, "dx", self.dx, 0.0, None, lo_open=True, unit="m")
-        if len(self.domain_lo) != 2 or len(self.domain_hi) != 2:
-            raise ValueError(f"{o}.domain_lo and domain_hi must be pairs (x, y) in m")
+        for name, cls in (("numerics", Numerics), ("slice_terms", SliceTerms), ("open_boundaries", OpenBoundaries)):
+            if not isinstance(getattr(self, name), cls):
+                raise ValueError(f"{o}.{name} = {getattr(self, name)!r} must be a {cls.__name__}")
+        if not (isinstance(self.phases, (tuple, list)) and all(isinstance(p, Phase) for p in self.phases)):
+            raise ValueError(f"{o}.phases = {self.phases!r} must be a tuple of Phase objects")
+        _check_pair(o, "domain_lo", self.domain_lo, "m")
+        _check_pair(o, "domain_hi", self.domain_hi, "m")
+        if not (isinstance(self.periodic, (tuple, list)) and len(self.periodic) == 2
+                and all(isinstance(v, (bool, np.bool_)) for v in self.periodic)):
+            raise ValueError(f"{o}.periodic = {self.periodic!r} must be a pair of booleans (x, y)")
+        _check_pair(o, "body_force", self.body_force, "m/s^2")
+        cells = 1.0
         for d, axis in enumerate("xy"):
             if not self.domain_hi[d] > self.domain_lo[d]:
                 raise ValueError(f"{o}.domain_hi[{axis}] = {self.domain_hi[d]} m must exceed "
@@ -242,6 +310,11 @@ class Scene:
             if self.periodic[d] and self.domain_hi[d] - self.domain_lo[d] < 3 * support:
                 raise ValueError(f"{o}: periodic length along {axis} is {self.domain_hi[d] - self.domain_lo[d]:g} m, "
                                  f"must be >= 3 kernel supports = {3 * support:g} m")
+            cells *= (self.domain_hi[d] - self.domain_lo[d]) / support
+        # The neighbour search keeps a grid of cells one support wide over the domain.
+        if cells > MAX_CELLS:
+            raise ValueError(f"{o}.dx = {self.dx!r} m is out of range for this domain: it makes {cells:.3g} cells of "
+                             f"one kernel support, allowed at most {MAX_CELLS:.0e} (a larger dx or a smaller domain)")
         if self.lattice not in LATTICES:
             raise ValueError(f"{o}.lattice = {self.lattice!r} is unknown: allowed {', '.join(LATTICES)}")
         if not self.phases:
@@ -250,11 +323,14 @@ class Scene:
         if len(with_sigma) > 1:
             raise ValueError(f"{o}.phases: surface tension is set on {', '.join(with_sigma)}; set sigma on the "
                              "liquid only (sigma is that of its interface with the other phases)")
+        if not (isinstance(self.positions, np.ndarray) and self.positions.ndim == 2):
+            got = getattr(self.positions, "shape", type(self.positions).__name__)
+            raise ValueError(f"{o}.positions must be an array of shape (n, 2), got {got}")
         n = len(self.positions)
         self._check_array("positions", self.positions, (n, 2))
         self._check_array("velocities", self.velocities, (n, 2))
-        self._check_array("phase", self.phase, (n,))
-        self._check_array("kind", self.kind, (n,))
+        self._check_array("phase", self.phase, (n,), whole=True)
+        self._check_array("kind", self.kind, (n,), whole=True)
         if self.density is not None:
             self._check_array("density", self.density, (n,))
             if np.any(self.density <= 0):
@@ -263,7 +339,7 @@ class Scene:
         if self.wall_velocity is not None:
             self._check_array("wall_velocity", self.wall_velocity, (n, 2))
         if self.group is not None:
-            self._check_array("group", self.group, (n,))
+            self._check_array("group", self.group, (n,), whole=True)
             if np.any(self.group < 0):
                 raise ValueError(f"{o}.group[{int(np.argmax(self.group < 0))}] must be >= 0")
         support = self.numerics.support_over_dx * self.dx
@@ -301,16 +377,20 @@ class Scene:
         if self.slice_terms.hoop != "off" and self.surface_tension_phase < 0:
             raise ValueError(f"{o}.slice_terms.hoop = {self.slice_terms.hoop!r} needs surface tension: give the liquid "
                              "phase a sigma > 0 and add a second phase")
-        for d in range(2):
-            _check_range(o, f"body_force[{d}]", self.body_force[d], unit="m/s^2")
 
-    def _check_array(self, name: str, a: np.ndarray, shape: tuple[int, ...]) -> None:
+    def _check_array(self, name: str, a: np.ndarray, shape: tuple[int, ...], whole: bool = False) -> None:
         if not isinstance(a, np.ndarray) or a.shape != shape:
             got = getattr(a, "shape", type(a).__name__)
             raise ValueError(f"Scene({self.name!r}).{name} must be an array of shape {shape}, got {got}")
+        if a.dtype.kind not in "iuf":
+            raise ValueError(f"Scene({self.name!r}).{name} must hold numbers, got dtype {a.dtype}")
         if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
             i = int(np.argmax(~np.isfinite(a).reshape(len(a), -1).all(axis=1)))
             raise ValueError(f"Scene({self.name!r}).{name}[{i}] is not finite")
+        if whole and a.dtype.kind == "f" and np.any(a != np.round(a)):
+            i = int(np.argmax(a != np.round(a)))
+            raise ValueError(f"Scene({self.name!r}).{name}[{i}] = {a[i]!r} is out of range: allowed whole numbers "
+                             "(an index or code, not truncated)")
 
     @property
     def n_particles(self) -> int:
