@@ -261,3 +261,26 @@ def test_seeded_random_kills_then_resume_give_the_uninterrupted_outputs(referenc
     assert result["problems"] == [] and result["identical"]
     # Most starts are killed, and past the start-up: the moments are inside the run.
     assert result["kills"] >= 4 and result["kills"] - result["kills_landed_in"]["start-up"] >= 2, result
+
+
+def test_a_run_resumed_mid_way_records_the_particle_count_at_t0(tmp_path):
+    # Found by `sphstudy kill-test`: a resumed run's record gave the particle count at the
+    # checkpoint as particles_start (9418 against 9414 at 0.1 ms). Over 0.1 ms the inlets add
+    # particles; resume from the checkpoint of sample 5 of 11 and compare the records.
+    p = preset("smoke").replace(t_end=0.1e-3, threads=1, checkpoint_interval=1e-6)
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    run = AtomizerRun(CASE, p, whole, progress=False)
+    save = run.save_checkpoint
+
+    def save_and_keep(sim, next_sample):
+        save(sim, next_sample)
+        if next_sample == 5:
+            part.mkdir()
+            (part / f"{CASE}.checkpoint.npz").write_bytes((whole / f"{CASE}.checkpoint.npz").read_bytes())
+
+    run.save_checkpoint = save_and_keep
+    first = run.run()
+    second = AtomizerRun(CASE, p, part, progress=False).run(resume=True)
+    assert first["particles_end"] != first["particles_start"]  # the count does change: the test can fail
+    assert second["particles_start"] == first["particles_start"]
+    assert compare_outputs(CASE, whole, part) == []

@@ -86,9 +86,11 @@ def kill_test(case: str = "AL2M5", kills: int = 6, seed: int = 0, t_end: float =
     """Kill ``kills`` starts of one run, resume to the end, compare with an uninterrupted run.
 
     The uninterrupted run is made first (a subprocess, timed: its start-up S runs to its first
-    checkpoint, imports, scene and one sample; the rest R to its exit). Each delay is drawn
-    uniformly from [0.8 S, S + 1.5 R / kills], so a few kills land in the start-up and the
-    rest walk through the run. ``reference``: another folder of the same run's outputs to compare
+    checkpoint, imports, scene and one sample; the rest R to its exit). Then episodes: in a fresh
+    folder the run is started with --resume, again and again, each start killed after a delay
+    drawn uniformly from [0.8 S, S + 1.2 R f + 0.05 s], f the fraction of samples its checkpoint
+    has still to do, until a start finishes or a kill lands in the final outputs; the episode
+    is then resumed to its end and compared, and the next begins, until ``kills`` kills. ``reference``: another folder of the same run's outputs to compare
     with as well. Returns the counts (kills delivered, by where they landed; starts that finished
     first) and the differences found (``identical``: none).
     """
@@ -111,19 +113,40 @@ def kill_test(case: str = "AL2M5", kills: int = 6, seed: int = 0, t_end: float =
         compute = time.monotonic() - t0 - start_up  # the rest: samples, checkpoints, outputs
         with xr.open_dataset(uninterrupted / f"{case}.nc", decode_times=False) as ds:
             n_samples = ds.sizes["time"]
-        killed_dir = work / "killed"
-        killed_dir.mkdir(parents=True, exist_ok=True)
-        checkpoint = killed_dir / f"{case}.checkpoint.npz"
-        tmp_checkpoint = killed_dir / f".{case}.checkpoint.npz.tmp"
         rng = random.Random(seed)
         where = {"start-up": 0, "steps": 0, "checkpoint write": 0, "final outputs": 0}
-        counts = {"kills": 0, "finished_before_kill": 0, "starts": 0}
-        delays = []
-        for _ in range(kills):
-            delay = rng.uniform(0.8 * start_up, start_up + 1.5 * compute / kills)
+        counts = {"kills": 0, "finished_before_kill": 0, "starts": 0, "episodes": 0}
+        delays, problems = [], []
+
+        def finish(folder: Path) -> None:
+            """Resume to the end (if not there yet) and compare with the uninterrupted run."""
+            final = subprocess.run(run_command(case, folder, t_end, threads), capture_output=True, text=True,
+                                   cwd=tempfile.gettempdir(), env=env)
+            counts["starts"] += 1
+            if final.returncode != 0:
+                problems.append(f"{folder.name}: final resume exited {final.returncode}: {final.stderr[-500:]}")
+                return
+            found = compare_outputs(case, uninterrupted, folder)
+            if reference is not None:
+                found += [f"against {reference}: {p}" for p in compare_outputs(case, Path(reference), folder)]
+            found += [f"checkpoint set aside as unreadable or stale: {p.name}"
+                      for p in folder.glob(f"{case}.*-checkpoint.npz")]
+            problems.extend(f"{folder.name}: {p}" for p in found)
+            shutil.rmtree(folder, ignore_errors=True)
+
+        folder = None
+        while counts["kills"] < kills:
+            if folder is None:  # a new episode: a fresh folder, the run from t = 0
+                counts["episodes"] += 1
+                folder = work / f"episode{counts['episodes']}"
+                folder.mkdir(parents=True)
+            checkpoint = folder / f"{case}.checkpoint.npz"
+            tmp_checkpoint = folder / f".{case}.checkpoint.npz.tmp"
             tmp_checkpoint.unlink(missing_ok=True)  # only a file left by this start counts
             before = _next_sample(checkpoint)
-            proc = subprocess.Popen(run_command(case, killed_dir, t_end, threads), stdout=subprocess.DEVNULL,
+            # Uniform over what is left of the run: its start-up, then its remaining samples and outputs.
+            delay = rng.uniform(0.8 * start_up, start_up + 1.2 * compute * (1 - before / n_samples) + 0.05)
+            proc = subprocess.Popen(run_command(case, folder, t_end, threads), stdout=subprocess.DEVNULL,
                                     stderr=subprocess.DEVNULL, cwd=tempfile.gettempdir(), env=env)
             counts["starts"] += 1
             try:
@@ -140,18 +163,12 @@ def kill_test(case: str = "AL2M5", kills: int = 6, seed: int = 0, t_end: float =
                 where[landed] += 1
                 delays.append(delay)
             if log is not None:
-                log(f"start {counts['starts']}: delay {delay:.2f} s: {landed}")
-        final = subprocess.run(run_command(case, killed_dir, t_end, threads), capture_output=True, text=True,
-                               cwd=tempfile.gettempdir(), env=env)
-        counts["starts"] += 1
-        problems = [] if final.returncode == 0 else [f"final resume exited {final.returncode}: {final.stderr[-500:]}"]
-        if not problems:
-            problems = compare_outputs(case, uninterrupted, killed_dir)
-            if reference is not None:
-                problems += [f"against {reference}: {p}" for p in compare_outputs(case, Path(reference), killed_dir)]
-        set_aside = sorted(p.name for p in killed_dir.glob(f"{case}.*-checkpoint.npz"))
-        if set_aside:
-            problems.append(f"checkpoints set aside as unreadable or stale: {', '.join(set_aside)}")
+                log(f"episode {counts['episodes']}, start {counts['starts']}: delay {delay:.2f} s: {landed}")
+            if landed in ("finished", "final outputs"):
+                finish(folder)  # this episode is over: check it, and begin another
+                folder = None
+        if folder is not None:
+            finish(folder)
         return {"case": case, "t_end_s": t_end, "samples": n_samples, "seed": seed, "threads": threads, **counts,
                 "kills_landed_in": where, "start_up_s": start_up, "rest_s": compute,
                 "kill_delays_s": delays, "identical": not problems, "problems": problems}
@@ -180,17 +197,17 @@ def main(argv: list[str] | None = None) -> int:
             res = kill_test(args.case, args.kills, args.seed + r, args.t_end, args.threads,
                             workdir=Path(work) / f"round{r}", log=lambda s: print(s, file=sys.stderr, flush=True))
             rounds.append(res)
-            print(f"round {r} (seed {args.seed + r}): {res['kills']} kills, landed in {res['kills_landed_in']}, "
-                  f"{res['finished_before_kill']} starts finished first: "
+            print(f"round {r} (seed {args.seed + r}): {res['kills']} kills over {res['episodes']} episodes, landed in "
+                  f"{res['kills_landed_in']}, {res['finished_before_kill']} starts finished first: "
                   f"{'identical' if res['identical'] else 'DIFFERENT: ' + '; '.join(res['problems'])}", flush=True)
             shutil.rmtree(Path(work) / f"round{r}", ignore_errors=True)
-    total = {k: sum(r[k] for r in rounds) for k in ("kills", "finished_before_kill")}
+    total = {k: sum(r[k] for r in rounds) for k in ("kills", "episodes", "starts", "finished_before_kill")}
     total["kills_landed_in"] = {k: sum(r["kills_landed_in"][k] for r in rounds) for k in rounds[0]["kills_landed_in"]}
     summary = {"command": "sphstudy kill-test " + " ".join(argv if argv is not None else sys.argv[1:]),
                "case": args.case, "t_end_s": args.t_end, "rounds": len(rounds), **total,
                "all_identical": all(r["identical"] for r in rounds), "per_round": rounds}
-    print(f"total: {total['kills']} kills (landed in {total['kills_landed_in']}) over "
-          f"{len(rounds)} rounds; outputs {'identical every time' if summary['all_identical'] else 'DIFFERENT'}")
+    print(f"total: {total['kills']} kills (landed in {total['kills_landed_in']}) over {total['episodes']} episodes "
+          f"in {len(rounds)} rounds; outputs {'identical every time' if summary['all_identical'] else 'DIFFERENT'}")
     if args.record:
         Path(args.record).parent.mkdir(parents=True, exist_ok=True)
         Path(args.record).write_text(json.dumps(summary, indent=1) + "\n")

@@ -181,6 +181,7 @@ class AtomizerRun:
         arrays["next_sample"] = np.array(next_sample)
         arrays["fingerprint"] = np.array(self.fingerprint())
         arrays["wall_s_before"] = np.array(self.wall_before + time.perf_counter() - self.t0)
+        arrays["particles_start"] = np.array(self.n_particles_start)  # the count at t = 0, for the record
 
         def write(tmp):
             with open(tmp, "wb") as f:
@@ -238,6 +239,7 @@ class AtomizerRun:
         self.recorder.load(rec)
         self.snapshots = snapshots
         self.wall_before = float(contents["wall_s_before"])
+        self.n_particles_start = int(contents["particles_start"]) if "particles_start" in contents else None
         return sim, next_sample
 
     # --- the run --------------------------------------------------------------------------
@@ -271,7 +273,8 @@ class AtomizerRun:
                           f"(t = {sim.time * 1e3:.4g} ms, step {sim.steps})", file=sys.stderr)
         if sim is None:
             sim, k0 = Simulation(self.built.scene, threads=self.preset.threads), 0
-        self.n_particles_start = sim.n_particles
+        if getattr(self, "n_particles_start", None) is None or k0 == 0:
+            self.n_particles_start = sim.n_particles  # at t = 0 (a checkpoint carries it over)
         rate = self.preset.sample_rate
         last_checkpoint = time.perf_counter()
         bar = None
