@@ -60,6 +60,11 @@ def _cmd_validate(args) -> int:
             print(f"sphstudy validate: error: --p-back is fixed by the {args.name} case", file=sys.stderr)
             return 2
         options["p_back"] = args.p_back
+    if args.start is not None:
+        if args.name not in ("laplace", "jet_laplace"):
+            print(f"sphstudy validate: error: --start is for laplace and jet_laplace, not {args.name}", file=sys.stderr)
+            return 2
+        options["start"] = args.start
     result = run_validation(args.name, n=args.n, threads=args.threads, **options)
     _print_record(result.to_dict(), args.json)
     return 0
@@ -131,35 +136,87 @@ def _float_list(text: str) -> list[float]:
     return values
 
 
-def _cmd_stress(args) -> int:
-    from .cases.shear_layer_stress import stability_map
+def stress_table(rows: list[dict]) -> str:
+    """The map as Markdown tables, one per interface pressure; the cells either side of the edge
+    in bold (the last stable multiplier and the first that failed)."""
+    from .cases.shear_layer_stress import edges
 
-    if any(m * 0.25 > 2.0 for m in args.multipliers):
-        print("sphstudy stress: error: --multipliers: the acoustic factor 0.25 x multiplier must be <= 2 "
-              "(allowed multipliers (0, 8])", file=sys.stderr)
+    e = {(x["interface_pressure"], x["density_ratio"]): x for x in edges(rows)}
+    lines = []
+    for ip in dict.fromkeys(r["interface_pressure"] for r in rows):
+        ratios = list(dict.fromkeys(r["density_ratio"] for r in rows if r["interface_pressure"] == ip))
+        mults = sorted({r["multiplier"] for r in rows if r["interface_pressure"] == ip})
+        lines += [f"interface pressure: {ip}", "",
+                  "| dt factors x default | " + " | ".join(f"rho_l/rho_g = {q:g}" for q in ratios) + " |",
+                  "|---|" + "---|" * len(ratios)]
+        for m in mults:
+            cells = []
+            for q in ratios:
+                r = next(r for r in rows if r["multiplier"] == m and r["density_ratio"] == q
+                         and r["interface_pressure"] == ip)
+                edge = e[(ip, q)]
+                if r["stable"] is None:
+                    cell = "(not run)"
+                elif r["stable"]:
+                    cell = f"stable ({r['dt_binding']})"
+                    cell = f"**{cell}, last stable**" if m == edge["last_stable"] and edge["first_unstable"] else cell
+                else:
+                    reason = r["reason"].split(": ", 1)[-1][:70]
+                    cell = f"unstable at step {r['steps']}: {reason}"
+                    cell = f"**{cell}**" if m == edge["first_unstable"] else cell
+                cells.append(cell.replace("|", "/"))
+            lines.append(f"| {m:g} (C_acoustic = {0.25 * m:g}) | " + " | ".join(cells) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _cmd_stress(args) -> int:
+    import time
+
+    from .cases.shear_layer_stress import INTERFACE_PRESSURES, edges, plot_map, scaled_numerics, stability_map
+
+    bad = [ip for ip in args.interface_pressure if ip not in INTERFACE_PRESSURES]
+    if bad:
+        print(f"sphstudy stress: error: --interface-pressure: unknown {', '.join(bad)}; allowed "
+              f"{', '.join(INTERFACE_PRESSURES)}", file=sys.stderr)
         return 2
+    for m in args.multipliers:
+        try:
+            scaled_numerics(m)
+        except ValueError as exc:
+            print(f"sphstudy stress: error: --multipliers: {exc}", file=sys.stderr)
+            return 2
 
     def show(r):
         if not args.json:
-            verdict = "stable" if r["stable"] else "UNSTABLE: " + r["reason"]
-            print(f"x{r['multiplier']:<5g} rho_l/rho_g = {r['density_ratio']:<7g} {r['steps']:>6d} steps  {verdict}",
-                  file=sys.stderr, flush=True)
+            verdict = ("not run" if r["stable"] is None else "stable" if r["stable"] else "UNSTABLE: " + r["reason"])
+            print(f"{r['interface_pressure']:<16} x{r['multiplier']:<5g} rho_l/rho_g = {r['density_ratio']:<7g} "
+                  f"{r['steps']:>6d} steps  {verdict}", file=sys.stderr, flush=True)
 
+    t0 = time.perf_counter()
     rows = stability_map(args.multipliers, args.ratios, n=args.n, steps=args.steps, threads=args.threads,
-                         progress=show)
+                         progress=show, interface_pressures=tuple(args.interface_pressure))
+    wall = time.perf_counter() - t0
+    if args.record:
+        from pathlib import Path
+
+        out = Path(args.record)
+        out.mkdir(parents=True, exist_ok=True)
+        record = {"command": "sphstudy stress " + " ".join(sys.argv[2:] if sys.argv[1:2] == ["stress"] else []),
+                  "n": args.n, "steps": args.steps, "threads": args.threads, "wall_s": wall,
+                  "edges": edges(rows), "runs": rows}
+        (out / "stability_map.json").write_text(json.dumps(record, indent=1, default=_json_default) + "\n")
+        (out / "stability_map.md").write_text(stress_table(rows) + "\n")
+        plot_map(rows, out / "stability_map.png")
+        print(f"record written to {out}/stability_map.{{json,md,png}}", file=sys.stderr)
     if args.json:
         print(json.dumps(rows, default=_json_default))
         return 0
-    ratios = sorted({r["density_ratio"] for r in rows})
-    print("| dt safety x default | " + " | ".join(f"rho_l/rho_g = {q:g}" for q in ratios) + " |")
-    print("|---|" + "---|" * len(ratios))
-    for m in args.multipliers:
-        cells = []
-        for q in ratios:
-            r = next(r for r in rows if r["multiplier"] == m and r["density_ratio"] == q)
-            cells.append(f"stable ({r['dt_binding']} limit binds)" if r["stable"] else
-                         f"unstable at step {r['steps']}: " + r["reason"].split(": ", 1)[-1][:90])
-        print(f"| {m:g} (C_acoustic = {min(2.0, 0.25 * m):g}) | " + " | ".join(cells) + " |")
+    print(stress_table(rows))
+    for x in edges(rows):
+        where = (f"between x{x['last_stable']:g} and x{x['first_unstable']:g}" if x["first_unstable"]
+                 else f"above x{x['largest_tried']:g} (none failed)")
+        print(f"edge, {x['interface_pressure']}, rho_l/rho_g = {x['density_ratio']:g}: {where}")
     return 0
 
 
@@ -250,6 +307,8 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--viscosity-mean", dest="viscosity_mean", choices=VISCOSITY_MEANS,
                    help="inter-particle viscosity of two phases (default: the case's)")
     v.add_argument("--p-back", type=float, dest="p_back", help="background pressure [Pa]")
+    v.add_argument("--start", choices=("answer", "gas"), help="laplace, jet_laplace: the liquid starts at the "
+                   "answer's pressure (default) or at the gas pressure, so that the jump must be produced")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.set_defaults(func=_cmd_validate)
 
@@ -269,8 +328,15 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_cmd_bench)
 
     s = sub.add_parser("stress", help="stability map of the shear layer: time-step safety x density ratio")
-    s.add_argument("--multipliers", type=_float_list, default=[0.5, 1.0, 2.0, 4.0, 8.0],
-                   help="multipliers of the default time-step factors (default 0.5,1,2,4,8)")
+    s.add_argument("--multipliers", type=_float_list, default=[1.0, 2.0, 4.0, 8.0, 16.0, 24.0, 32.0, 40.0],
+                   help="multipliers of the default time-step factors, up to 40 (every factor then 10 x 0.25 "
+                   "or less; default 1,2,4,8,16,24,32,40); above the first that fails, not run")
+    s.add_argument("--interface-pressure", dest="interface_pressure", type=lambda t: [v for v in t.split(",") if v],
+                   default=["density_weighted", "sum"],
+                   help="interface pressures: density_weighted (Hu & Adams, the default), sum (the paper's plain "
+                   "sum); default both")
+    s.add_argument("--record", metavar="DIR", help="also write stability_map.json, .md and .png into DIR "
+                   "(e.g. results/stress)")
     s.add_argument("--ratios", type=_float_list, default=[1.0, 10.0, 100.0, 1000.0],
                    help="liquid/gas density ratios (default 1,10,100,1000)")
     s.add_argument("--n", type=_positive_int, default=8, help="particles across the liquid layer (default 8)")

@@ -13,7 +13,6 @@ booleans for lengths were all accepted or raised IndexError/AttributeError.
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import io
 import math
 

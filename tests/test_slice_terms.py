@@ -42,6 +42,37 @@ def test_jet_laplace_hoop_term_gives_the_cylinder_pressure():
     # With the hoop term dp = 0.975 sigma / R (2.5 %).  (Its "off" run starts at dp = 0 with
     # nothing to drive it, so it cannot fail: the control below replaces it.)
     assert r.error < 0.05
+    # The explanation of its convergence (issue 14): the jump is sigma / R times the integral of
+    # delta R / |y| across the interface, measured from the solver's own delta: 0.9743 against
+    # dp = 0.9750 at n = 10.  The delta itself integrates to 0.926 (not 1) and sits half a
+    # spacing inside R.
+    assert r.extra["dp_paper_over_laplace"] == pytest.approx(r.extra["delta_integral_R_over_y"], abs=0.003)
+    assert r.extra["delta_integral"] == pytest.approx(0.926, abs=0.005)
+    assert r.extra["delta_centroid_depth_over_dx"] == pytest.approx(0.5, abs=0.05)
+
+
+def test_jet_column_started_at_the_gas_pressure_produces_the_jump():
+    # The liquid starts at the gas pressure (its density rho0 at p_back, dp = 0): the hoop term
+    # must build sigma / R, not keep it.  Measured at n = 6 after 2 viscous times: 1.006 sigma / R
+    # (1.005 at n = 8, 0.989 at n = 10 after 3; the width oscillation has died out by 2).  The
+    # bound allows 2-3 times those deviations; the start is 100 % away from it.
+    scene = jet_slice.column_scene(6, "paper", start="gas")
+    liquid = scene.phases[0]
+    assert scene.density[scene.phase == 0] == pytest.approx(liquid.rho0, rel=1e-12)
+    sim = jet_slice.settle(scene, jet_slice.RADIUS, 1, 2.0)
+    dp = jet_slice.column_jump(sim, scene.slice_terms.axis_y, jet_slice.RADIUS) / (liquid.sigma / jet_slice.RADIUS)
+    assert dp == pytest.approx(1.0, abs=0.03)
+
+
+def test_laplace_droplet_started_at_the_gas_pressure_produces_the_jump():
+    # Measured at n = 8 after one viscous time (the droplet is overdamped, Oh = 5): 1.005 sigma / R
+    # from dp = 0 (0.994 when started at the answer).
+    from sphstudy.cases import droplet, laplace
+
+    scene = droplet.droplet_scene("laplace", 8, at_laplace=False)
+    assert scene.density[scene.phase == 0] == pytest.approx(scene.phases[0].rho0, rel=1e-12)
+    r = laplace.run_one(8, droplet.RADIUS, threads=1, start="gas")
+    assert r["pressure_jump_pa"] / r["laplace_pa"] == pytest.approx(1.0, abs=0.02)
 
 
 def hoop_off_control(hoop: str = "off", n: int = 10) -> tuple[float, float]:

@@ -83,3 +83,40 @@ def test_shear_layer_keeps_its_momentum():
 def test_stability_map_reports_each_run():
     rows = shear_layer_stress.stability_map(multipliers=(1.0,), ratios=(10.0,), n=4, steps=50)
     assert len(rows) == 1 and rows[0]["stable"] and rows[0]["density_ratio"] == pytest.approx(10.0)
+
+
+def test_stability_map_finds_its_edge():
+    # n = 4, 300 steps, rho_l/rho_g = 1000, the paper's plain interface pressure: stable at the
+    # defaults, blown up at 8 x them (measured: step 30, a particle at 3x10 of the speed limit);
+    # the weighted pressure survives 8 x.  Above the first failure nothing is run.
+    rows = shear_layer_stress.stability_map(multipliers=(1.0, 8.0, 16.0), ratios=(1000.0,), n=4, steps=300,
+                                            threads=1, interface_pressures=("sum", "density_weighted"))
+    by = {(r["interface_pressure"], r["multiplier"]): r for r in rows}
+    assert by[("sum", 1.0)]["stable"] and not by[("sum", 8.0)]["stable"]
+    assert by[("sum", 16.0)]["stable"] is None and by[("sum", 16.0)]["steps"] == 0  # not run
+    assert by[("density_weighted", 8.0)]["stable"]
+    edges = {e["interface_pressure"]: e for e in shear_layer_stress.edges(rows)}
+    assert (edges["sum"]["last_stable"], edges["sum"]["first_unstable"]) == (1.0, 8.0)
+
+
+def test_stability_map_factors_are_not_clamped_and_out_of_range_is_refused():
+    # Before issue 14 every factor was clamped at 2, so multipliers above 8 silently ran at 8.
+    assert shear_layer_stress.scaled_numerics(16.0).cfl_acoustic == pytest.approx(4.0)
+    assert shear_layer_stress.scaled_numerics(40.0).cfl_force == pytest.approx(10.0)
+    with pytest.raises(ValueError, match=r"multiplier = 41 is out of range: allowed \(0, 40\]"):
+        shear_layer_stress.scaled_numerics(41.0)
+
+
+def test_stress_table_marks_the_edge():
+    from sphstudy.cli import stress_table
+
+    def row(m, ratio, stable):
+        return {"multiplier": m, "density_ratio": ratio, "interface_pressure": "sum", "stable": stable,
+                "reason": "" if stable else "step 9, t = 1 s: particle 3: field 'velocity' |u| = 1e9", "steps": 9,
+                "dt_binding": "acoustic"}
+
+    rows = [row(1.0, 10.0, True), row(2.0, 10.0, True), row(4.0, 10.0, False), row(1.0, 100.0, True),
+            row(2.0, 100.0, False), row(4.0, 100.0, None)]
+    text = stress_table(rows)
+    assert "| 2 (C_acoustic = 0.5) | **stable (acoustic), last stable** | **unstable at step 9:" in text
+    assert "| 4 (C_acoustic = 1) | **unstable at step 9:" in text and "(not run)" in text

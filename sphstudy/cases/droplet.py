@@ -18,11 +18,11 @@ RADIUS = 20e-6
 
 def droplet_scene(name: str, n: int, shape: str = "circle", box_over_radius: float = 4.0,
                   numerics: Numerics | None = None, p_back_over_laplace: float = 1.0,
-                  radius: float = RADIUS, velocity=None, liquid=fluids.L1) -> Scene:
+                  radius: float = RADIUS, velocity=None, liquid=fluids.L1, at_laplace: bool | None = None) -> Scene:
     """n particles across the radius; `shape` is 'circle' or 'square' (of the same area).
 
     The liquid starts at the Laplace pressure sigma / R above the gas (through its masses) for a
-    circle; a square starts at the gas pressure. `velocity`, if given, maps positions (m, 2)
+    circle; a square starts at the gas pressure (``at_laplace`` given: True or False for either). `velocity`, if given, maps positions (m, 2)
     relative to the centre to velocities.
     """
     numerics = numerics or Numerics()
@@ -42,7 +42,8 @@ def droplet_scene(name: str, n: int, shape: str = "circle", box_over_radius: flo
     gas = fluids.gas_phase()
     laplace = liq.sigma / radius
     p_back = p_back_over_laplace * laplace
-    p_liquid = p_back + (laplace if shape == "circle" else 0.0)
+    at_laplace = shape == "circle" if at_laplace is None else bool(at_laplace)
+    p_liquid = p_back + (laplace if at_laplace else 0.0)
     rho_l = tait_density(p_liquid, liq.rho0, liq.c, liq.gamma, p_back)
     vel = np.zeros_like(xy) if velocity is None else velocity(rel)
     blocks = [

@@ -27,7 +27,19 @@ RADIUS = droplet.RADIUS
 VISCOUS_TIMES = 1.0
 
 
-def column_scene(n: int, hoop: str, radius: float = RADIUS, numerics=None):
+STARTS = ("answer", "gas")
+
+
+def _check_start(start: str) -> None:
+    if start not in STARTS:
+        raise ValueError(f"start = {start!r} is unknown: allowed {', '.join(STARTS)} (the liquid at the answer's "
+                         "pressure, or at the gas pressure)")
+
+
+def column_scene(n: int, hoop: str, radius: float = RADIUS, numerics=None, start: str = "answer"):
+    """The column; ``start`` "answer": the liquid at sigma / R above the gas (through its masses),
+    "gas": at the gas pressure, so that the hoop term must produce the jump."""
+    _check_start(start)
     dx = radius / n
     box = 4 * n * dx
     xy = lattice(0.0, box, 0.0, box, dx)
@@ -35,7 +47,7 @@ def column_scene(n: int, hoop: str, radius: float = RADIUS, numerics=None):
     inside = np.abs(xy[:, 1] - axis) < radius
     liq, gas = fluids.liquid_phase(), fluids.gas_phase()
     p_back = liq.sigma / radius
-    dp = liq.sigma / radius if hoop != "off" else 0.0
+    dp = liq.sigma / radius if hoop != "off" and start == "answer" else 0.0
     rho_l = tait_density(p_back + dp, liq.rho0, liq.c, liq.gamma, p_back)
     parts = stack_blocks([particle_block(xy[inside], KIND_CODES["fluid"], rho_l, phase=0),
                           particle_block(xy[~inside], KIND_CODES["fluid"], gas.rho0, phase=1)])
@@ -55,28 +67,72 @@ def column_jump(sim, axis: float, radius: float) -> float:
     return float(sim.pressure[inner].mean() - sim.pressure[outer].mean())
 
 
-def settle(scene, radius, threads):
+#: Viscous times a column started at the gas pressure runs: its width oscillates about 20 % of
+#: the jump at first (dp/(sigma/R) 0.34, 0.89, 1.20, 1.21, 1.07, ... every 0.1 of a viscous
+#: time at n = 10) and is steady to 1e-3 after two.
+VISCOUS_TIMES_FROM_GAS = 3.0
+
+
+def settle(scene, radius, threads, viscous_times: float = VISCOUS_TIMES):
     liq = scene.phases[0]
     sim = Simulation(scene, threads=threads)
-    sim.advance_to(VISCOUS_TIMES * radius**2 * liq.rho0 / liq.mu)
+    sim.advance_to(viscous_times * radius**2 * liq.rho0 / liq.mu)
     return sim
 
 
-def run_jet(n: int = 10, threads: int | None = None, numerics=None) -> ValidationResult:
+def column_radius(sim, box_length: float) -> float:
+    """The column's half-width now: the liquid's area (its particles' volumes) over 2 L_x."""
+    return float(np.sum(sim.volume[sim.phase == 0])) / (2 * box_length)
+
+
+def delta_moments(sim, axis: float, radius: float) -> dict:
+    """The surface delta |grad C| of the column's interfaces, summed across them per unit length:
+    its integral (1 for an exact delta), and the integral of delta R / |y| eps_y, which the paper's
+    hoop term multiplies sigma / R by -- the pressure jump it holds, over sigma / R."""
+    delta = np.asarray(sim._solver.interface_normals).reshape(-1, 3)[:, 2]  # per particle, 0 off the interface
+    y = sim.positions[:, 1] - axis
+    h = sim.scene.slice_terms.axis_damping_over_dx * sim.scene.dx
+    eps = 1.0 - np.exp(-(y / h) ** 2)
+    length = 2 * (sim.scene.domain_hi[0] - sim.scene.domain_lo[0])  # two interfaces
+    w = delta * sim.volume / length
+    return {"delta_integral": float(w.sum()),
+            "delta_integral_R_over_y": float(np.sum(w * eps * radius / np.maximum(np.abs(y), 1e-300))),
+            "delta_centroid_depth_over_dx": float(np.sum(w * (radius - np.abs(y))) / w.sum() / sim.scene.dx)}
+
+
+def run_jet(n: int = 10, threads: int | None = None, numerics=None, start: str = "answer") -> ValidationResult:
+    """The column with the paper's, the consistent and no hoop term; ``start`` "gas" starts the
+    liquid at the gas pressure (the jump must be produced), "answer" at sigma / R above it.
+
+    Why the error does not fall with n (issue 14): the pressure jump the hoop term holds is
+    sigma / R times the integral of delta R / |y| across the interface (``delta_moments``). The
+    delta of the density-weighted colour gradient (Adami 2010) integrates to 0.926, not 1, at
+    every resolution, and it sits on the liquid side, half a spacing inside R, where 1 / |y| is
+    (1 + dx / 2R) / R: dp / (sigma / R) = 0.926 (1 + 1 / 2n), 0.974 at n = 10, 0.949 at 20,
+    0.937 at 40 (measured 0.975, 0.949, 0.936). The error tends to the delta's 7.4 % deficit; at
+    n = 10 the two errors partly cancel.
+    """
+    _check_start(start)
     t0 = time.perf_counter()
     out = {}
+    times = VISCOUS_TIMES if start == "answer" else VISCOUS_TIMES_FROM_GAS
     for hoop in ("paper", "consistent", "off"):
-        scene = column_scene(n, hoop, numerics=numerics)
-        sim = settle(scene, RADIUS, threads)
+        scene = column_scene(n, hoop, numerics=numerics, start=start)
+        sim = settle(scene, RADIUS, threads, times)
         out[hoop] = column_jump(sim, scene.slice_terms.axis_y, RADIUS)
+        if hoop == "paper":
+            moments = delta_moments(sim, scene.slice_terms.axis_y, RADIUS)
+            moments["radius_end_over_R"] = column_radius(sim, scene.domain_hi[0]) / RADIUS
     exact = scene.phases[0].sigma / RADIUS
     return ValidationResult(
         name="jet_laplace", n=n, particles=sim.n_particles, steps=sim.steps, wall_s=time.perf_counter() - t0,
         metric="|dp - sigma/R| / (sigma/R) of a liquid column with the paper's hoop term, after one viscous time",
         error=abs(out["paper"] - exact) / exact, reference=REFERENCE_JET, threads=sim.threads,
-        extra={"laplace_pa": exact, "dp_paper_pa": out["paper"], "dp_consistent_pa": out["consistent"],
+        extra={"start": start, "viscous_times": times, "laplace_pa": exact, "dp_paper_pa": out["paper"], "dp_consistent_pa": out["consistent"],
                "dp_without_hoop_pa": out["off"], "error_consistent": abs(out["consistent"] - exact) / exact,
-               "dp_without_hoop_over_laplace": out["off"] / exact})
+               "dp_without_hoop_over_laplace": out["off"] / exact, "dp_paper_over_laplace": out["paper"] / exact,
+               "dp_paper_over_laplace_of_end_radius": out["paper"] / exact * moments["radius_end_over_R"],
+               **moments})
 
 
 def droplet_jump(n: int, hoop: str, damping: float, threads=None, numerics=None) -> tuple[float, float]:

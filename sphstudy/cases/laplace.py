@@ -22,8 +22,11 @@ REFERENCE = "2D Laplace law dp = sigma / R; Adami, Hu & Adams 2010, J. Comput. P
 VISCOUS_TIMES = 1.0
 
 
-def run_one(n: int, radius: float, threads=None, numerics: Numerics | None = None) -> dict:
-    scene = droplet.droplet_scene("laplace", n, numerics=numerics, radius=radius)
+STARTS = ("answer", "gas")
+
+
+def run_one(n: int, radius: float, threads=None, numerics: Numerics | None = None, start: str = "answer") -> dict:
+    scene = droplet.droplet_scene("laplace", n, numerics=numerics, radius=radius, at_laplace=start == "answer")
     liquid = scene.phases[0]
     t_end = VISCOUS_TIMES * radius**2 * liquid.rho0 / liquid.mu
     sim = Simulation(scene, threads=threads)
@@ -42,12 +45,16 @@ def run_one(n: int, radius: float, threads=None, numerics: Numerics | None = Non
 
 
 def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
-        radius: float = droplet.RADIUS) -> ValidationResult:
+        radius: float = droplet.RADIUS, start: str = "answer") -> ValidationResult:
+    """``start`` "answer": the liquid at sigma / R above the gas; "gas": at the gas pressure, so
+    that surface tension must produce the jump."""
+    if start not in STARTS:
+        raise ValueError(f"start = {start!r} is unknown: allowed {', '.join(STARTS)}")
     if n < 8:
         raise ValueError(f"n = {n} is out of range for laplace: allowed >= 8 (the half-radius droplet gets n / 2)")
     t0 = time.perf_counter()
-    big = run_one(n, radius, threads, numerics)
-    small = run_one(n // 2, radius * (n // 2) / n, threads, numerics)
+    big = run_one(n, radius, threads, numerics, start)
+    small = run_one(n // 2, radius * (n // 2) / n, threads, numerics, start)
     wall = time.perf_counter() - t0
     return ValidationResult(
         name="laplace", n=n, particles=big["particles"] + small["particles"], steps=big["steps"] + small["steps"],
@@ -55,7 +62,7 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
         metric=f"max over radii R and R/2 of |dp - sigma/R| / (sigma/R) after {VISCOUS_TIMES:g} viscous time "
                "R^2/nu_l; dp = mean p of the liquid inside R - support minus that of the gas beyond R + support",
         error=max(big["error"], small["error"]), reference=REFERENCE, threads=big["threads"],
-        extra={"radius_m": radius, "error_R": big["error"], "error_R_half": small["error"],
+        extra={"start": start, "radius_m": radius, "error_R": big["error"], "error_R_half": small["error"],
                "spurious_velocity_over_sigma_mu": big["spurious_max_over_sigma_mu"],
                "spurious_rms_over_sigma_mu": big["spurious_rms_over_sigma_mu"],
                "spurious_velocity_liquid_over_sigma_mu": big["spurious_max_liquid_over_sigma_mu"],

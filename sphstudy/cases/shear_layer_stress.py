@@ -3,6 +3,11 @@
 20,000 steps. It checks what a user needs before trusting an atomizer run: no NaN, no gas
 particle trapped inside the liquid bulk, total mass exactly conserved, kinetic energy bounded
 (the flow is periodic and unforced, so kinetic energy can only be dissipated).
+
+`stability_map` (``sphstudy stress``) runs it, surface tension on, for time-step factors from the
+defaults up to 40 times them (each factor then at most 10, the range Numerics allows; none is
+clamped), with the Hu & Adams density-weighted interface pressure and the paper's plain sum, and
+finds for each density ratio the edge between the last stable and the first failing multiplier.
 """
 
 from __future__ import annotations
@@ -109,20 +114,99 @@ def run(n: int = 16, threads: int | None = None, numerics: Numerics | None = Non
         error=r["mass_change"], reference=REFERENCE, threads=r["threads"], extra=r)
 
 
-def stability_map(multipliers=(0.5, 1.0, 2.0, 4.0, 8.0), ratios=(1.0, 10.0, 100.0, 1000.0), n: int = 8,
-                  steps: int = 3000, threads=None, progress=None) -> list[dict]:
-    """The shear layer for each time-step safety multiplier (applied to every default factor)
-    and gas density ratio rho_l / rho_g; one record per run, stable or with the reason."""
+#: Largest factor Numerics accepts (config.py); a multiplier taking a factor beyond it is refused.
+MAX_FACTOR = 10.0
+INTERFACE_PRESSURES = ("density_weighted", "sum")
+
+
+def scaled_numerics(multiplier: float, interface_pressure: str = "density_weighted") -> Numerics:
+    """The default numerics with every time-step factor times ``multiplier`` (none clamped)."""
     base = Numerics()
+    factors = {k: getattr(base, k) * multiplier for k in ("cfl_acoustic", "cfl_viscous", "cfl_force", "cfl_capillary")}
+    too_big = {k: v for k, v in factors.items() if v > MAX_FACTOR}
+    if too_big or not multiplier > 0:
+        allowed = MAX_FACTOR / max(getattr(base, k) for k in factors)
+        raise ValueError(f"multiplier = {multiplier:g} is out of range: allowed (0, {allowed:g}] (every time-step "
+                         f"factor x multiplier <= {MAX_FACTOR:g})")
+    return dataclasses.replace(base, interface_pressure=interface_pressure, **factors)
+
+
+def stability_map(multipliers=(0.5, 1.0, 2.0, 4.0, 8.0), ratios=(1.0, 10.0, 100.0, 1000.0), n: int = 8,
+                  steps: int = 3000, threads=None, progress=None,
+                  interface_pressures=("density_weighted",), stop_after_failure: bool = True) -> list[dict]:
+    """The shear layer (surface tension on) for each time-step safety multiplier (applied to every
+    default factor), gas density ratio rho_l / rho_g and interface pressure; one record per run,
+    stable or with the reason. With ``stop_after_failure``, the multipliers above the first that
+    fails (in increasing order) are not run for that ratio and interface pressure: they are
+    recorded as ``"not run"`` (the edge has been found)."""
+    for ip in interface_pressures:
+        if ip not in INTERFACE_PRESSURES:
+            raise ValueError(f"interface pressure {ip!r} is unknown: allowed {', '.join(INTERFACE_PRESSURES)}")
+    numerics = {(m, ip): scaled_numerics(m, ip) for m in multipliers for ip in interface_pressures}  # check first
     out = []
-    for m in multipliers:
-        num = dataclasses.replace(base, cfl_acoustic=min(2.0, base.cfl_acoustic * m),
-                                  cfl_viscous=min(2.0, base.cfl_viscous * m), cfl_force=min(2.0, base.cfl_force * m),
-                                  cfl_capillary=min(2.0, base.cfl_capillary * m))
+    for ip in interface_pressures:
         for ratio in ratios:
-            r = stress(n, steps, threads, num, density_ratio=ratio)
-            r["multiplier"] = m
-            out.append(r)
-            if progress:
-                progress(r)
+            failed = False
+            for m in sorted(multipliers):
+                if failed and stop_after_failure:
+                    r = {"multiplier": m, "density_ratio": ratio, "interface_pressure": ip, "stable": None,
+                         "reason": "not run: a smaller multiplier failed", "steps": 0, "dt_binding": ""}
+                else:
+                    r = stress(n, steps, threads, numerics[(m, ip)], density_ratio=ratio)
+                    r.update(multiplier=m, interface_pressure=ip)
+                    failed = failed or not r["stable"]
+                out.append(r)
+                if progress:
+                    progress(r)
     return out
+
+
+def edges(rows: list[dict]) -> list[dict]:
+    """Per interface pressure and density ratio: the largest stable multiplier below the first
+    failure, and that first failing multiplier (None: none failed up to the largest tried)."""
+    out = []
+    for ip in dict.fromkeys(r["interface_pressure"] for r in rows):
+        for ratio in dict.fromkeys(r["density_ratio"] for r in rows):
+            runs = sorted((r for r in rows if r["interface_pressure"] == ip and r["density_ratio"] == ratio
+                           and r["stable"] is not None), key=lambda r: r["multiplier"])
+            first_fail = next((r["multiplier"] for r in runs if not r["stable"]), None)
+            stable = [r["multiplier"] for r in runs if r["stable"] and (first_fail is None or r["multiplier"] < first_fail)]
+            out.append({"interface_pressure": ip, "density_ratio": ratio, "last_stable": max(stable, default=None),
+                        "first_unstable": first_fail, "largest_tried": max(r["multiplier"] for r in runs)})
+    return out
+
+
+def plot_map(rows: list[dict], path) -> None:
+    """The map as a PNG: multiplier (log) against density ratio (log), one panel per interface
+    pressure; stable runs green dots, failed runs red crosses, the edge a dashed line between the
+    last stable and the first failing multiplier, the defaults (multiplier 1) a grey line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ips = list(dict.fromkeys(r["interface_pressure"] for r in rows))
+    fig, axes = plt.subplots(1, len(ips), figsize=(5.2 * len(ips), 4.2), sharey=True, squeeze=False)
+    e = edges(rows)
+    for ax, ip in zip(axes[0], ips):
+        sel = [r for r in rows if r["interface_pressure"] == ip and r["stable"] is not None]
+        ok = [r for r in sel if r["stable"]]
+        bad = [r for r in sel if not r["stable"]]
+        ax.scatter([r["density_ratio"] for r in ok], [r["multiplier"] for r in ok], c="tab:green", s=30, label="stable")
+        ax.scatter([r["density_ratio"] for r in bad], [r["multiplier"] for r in bad], c="tab:red", marker="x", s=40,
+                   label="failed")
+        edge = [x for x in e if x["interface_pressure"] == ip]
+        xs = [x["density_ratio"] for x in edge]
+        ys = [((x["last_stable"] or x["first_unstable"] / 2) * x["first_unstable"]) ** 0.5
+              if x["first_unstable"] else x["largest_tried"] * 1.15 for x in edge]
+        ax.plot(xs, ys, "k--", drawstyle="steps-mid", label="edge (geometric mean of last stable, first failed)")
+        ax.axhline(1.0, color="0.5", lw=1, label="defaults (multiplier 1)")
+        ax.set_xscale("log")
+        ax.set_yscale("log", base=2)
+        ax.set_xlabel("density ratio rho_l / rho_g")
+        ax.set_title(f"interface pressure: {ip}")
+    axes[0][0].set_ylabel("time-step factors / defaults")
+    axes[0][-1].legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
