@@ -203,8 +203,10 @@ def _cmd_stress(args) -> int:
         out = Path(args.record)
         out.mkdir(parents=True, exist_ok=True)
         record = {"command": "sphstudy stress " + " ".join(sys.argv[2:] if sys.argv[1:2] == ["stress"] else []),
-                  "n": args.n, "steps": args.steps, "threads": args.threads, "wall_s": wall,
-                  "edges": edges(rows), "runs": rows}
+                  "n": args.n, "steps": args.steps, "threads": args.threads, "wall_s": wall, "runs": rows}
+        (out / "stability_map.json").write_text(json.dumps({k: v for k, v in record.items() if k != "edges"} | {
+            "edges": None}, indent=1, default=_json_default) + "\n")  # the runs first, whatever follows
+        record["edges"] = edges(rows)
         (out / "stability_map.json").write_text(json.dumps(record, indent=1, default=_json_default) + "\n")
         (out / "stability_map.md").write_text(stress_table(rows) + "\n")
         plot_map(rows, out / "stability_map.png")

@@ -153,7 +153,9 @@ def stability_map(multipliers=(0.5, 1.0, 2.0, 4.0, 8.0), ratios=(1.0, 10.0, 100.
                          "reason": "not run: a smaller multiplier failed", "steps": 0, "dt_binding": ""}
                 else:
                     r = stress(n, steps, threads, numerics[(m, ip)], density_ratio=ratio)
-                    r.update(multiplier=m, interface_pressure=ip)
+                    # The ratio asked for (rho_l / (rho_l / ratio) may differ from it in the last bit).
+                    r.update(multiplier=m, interface_pressure=ip, density_ratio=ratio,
+                             density_ratio_built=r["density_ratio"])
                     failed = failed or not r["stable"]
                 out.append(r)
                 if progress:
@@ -181,6 +183,7 @@ def plot_map(rows: list[dict], path) -> None:
     pressure; stable runs green dots, failed runs red crosses, the edge a dashed line between the
     last stable and the first failing multiplier, the defaults (multiplier 1) a grey line."""
     import matplotlib
+    import matplotlib.ticker
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -203,10 +206,20 @@ def plot_map(rows: list[dict], path) -> None:
         ax.axhline(1.0, color="0.5", lw=1, label="defaults (multiplier 1)")
         ax.set_xscale("log")
         ax.set_yscale("log", base=2)
+        ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        ax.set_xlim(min(xs) / 3, max(xs) * 3)
         ax.set_xlabel("density ratio rho_l / rho_g")
         ax.set_title(f"interface pressure: {ip}")
     axes[0][0].set_ylabel("time-step factors / defaults")
-    axes[0][-1].legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=4, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+if __name__ == "__main__":  # python -m sphstudy.cases.shear_layer_stress RECORD.json OUT.png: the map again
+    import json
+    import sys
+
+    plot_map(json.loads(open(sys.argv[1]).read())["runs"], sys.argv[2])
