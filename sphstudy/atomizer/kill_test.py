@@ -55,6 +55,10 @@ def compare_outputs(case: str, a: Path, b: Path) -> list[str]:
 
     problems = []
     for name in (f"{case}.nc", f"{case}_particles.nc"):
+        if not (a / name).is_file() and name.endswith("_particles.nc"):  # a run without snapshots
+            if (b / name).is_file():
+                problems.append(f"{name}: written, but not by the run compared with")
+            continue
         if not (b / name).is_file():
             problems.append(f"{name}: missing")
             continue
