@@ -244,6 +244,12 @@ class AtomizerRun:
         return sim, next_sample
 
     # --- the run --------------------------------------------------------------------------
+    def _set_checkpoint_aside(self, label: str, reason: str) -> None:
+        aside = self.paths["checkpoint"].with_name(f"{self.case}.{label}-checkpoint.npz")
+        os.replace(self.paths["checkpoint"], aside)
+        print(f"sphstudy run: {self.paths['checkpoint']} {reason}; moved to {aside.name}, starting from t = 0",
+              file=sys.stderr)
+
     def run(self, resume: bool = False) -> dict:
         from ..simulation import NumericalBlowUp, Simulation
 
@@ -257,18 +263,12 @@ class AtomizerRun:
             except CheckpointError as exc:
                 # Set aside for inspection, not deleted; completed outputs are left as they are
                 # (each is replaced only when this run writes its own, atomically, at the end).
-                bad = self.paths["checkpoint"].with_name(f"{self.case}.corrupt-checkpoint.npz")
-                os.replace(self.paths["checkpoint"], bad)
-                print(f"sphstudy run: {self.paths['checkpoint']} cannot be read ({exc}); moved to {bad.name}, "
-                      f"starting from t = 0", file=sys.stderr)
+                self._set_checkpoint_aside("corrupt", f"cannot be read ({exc})")
             else:
                 if sim is None:
                     # Another run's checkpoint (other case, preset, resolution, duration or code):
                     # set aside, not deleted, and this run starts from t = 0.
-                    stale = self.paths["checkpoint"].with_name(f"{self.case}.stale-checkpoint.npz")
-                    os.replace(self.paths["checkpoint"], stale)
-                    print(f"sphstudy run: {self.paths['checkpoint']} was written with other parameters; moved to "
-                          f"{stale.name}, starting from t = 0", file=sys.stderr)
+                    self._set_checkpoint_aside("stale", "was written with other parameters")
                 else:
                     print(f"sphstudy run: resuming {self.case} from {self.paths['checkpoint']} at sample {k0} "
                           f"(t = {sim.time * 1e3:.4g} ms, step {sim.steps})", file=sys.stderr)

@@ -391,13 +391,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
             terms::cylindrical_viscosity_increment(cyl->geo, yi - cyl->geo.axis_y, vel[2 * i + 1],
                                                    phases[phase[i]].mu / rhoi, out[5][j], out[7][j], out[8][j], dax,
                                                    day);
-            if (cyl->defer && cyl->defer[i]) {
-              cyl->deferred[2 * i] = dax;
-              cyl->deferred[2 * i + 1] = day;
-            } else {
-              ps.acc[2 * i] += dax;
-              ps.acc[2 * i + 1] += day;
-            }
+            cyl->apply(static_cast<std::size_t>(i), dax, day, ps.acc.data());
           }
         }
       }
@@ -509,13 +503,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
           Real dax, day;
           terms::cylindrical_viscosity_increment(cyl->geo, ya - cyl->geo.axis_y, uya, mua / rhoa, gxy, gyy, norm_y,
                                                  dax, day);
-          if (cyl->defer && cyl->defer[a]) {
-            cyl->deferred[2 * a] = dax;
-            cyl->deferred[2 * a + 1] = day;
-          } else {
-            ps.acc[2 * a] += dax;
-            ps.acc[2 * a + 1] += day;
-          }
+          cyl->apply(static_cast<std::size_t>(a), dax, day, ps.acc.data());
         }
       }
     }

@@ -51,6 +51,17 @@ struct CylindricalViscosity {
   SliceGeometry geo;
   const std::uint8_t* defer = nullptr;  // per particle: add later (near an interface)
   Real* deferred = nullptr;             // (dax, day) per particle, written where defer is set
+
+  // Particle i's increment goes to its acceleration now, or is kept for later where deferred.
+  void apply(std::size_t i, Real dax, Real day, Real* acc) const {
+    if (defer && defer[i]) {
+      deferred[2 * i] = dax;
+      deferred[2 * i + 1] = day;
+    } else {
+      acc[2 * i] += dax;
+      acc[2 * i + 1] += day;
+    }
+  }
 };
 
 }  // namespace sphcore::terms
