@@ -112,6 +112,14 @@ class Numerics:
     # Pressure of a pair across an interface: Hu & Adams 2006's density-weighted mean (default;
     # the paper's plain sum flings gas off the liquid at a density ratio of 1000) or "sum".
     interface_pressure: str = "density_weighted"
+    # Least plain |grad C| h_s of a particle whose own normal enters the curvature (below it the
+    # particle keeps its delta and takes its neighbours' normal and curvature).
+    interface_threshold: float = 0.05
+    # Kernel averages of the interface normals before the curvature. One leaves the lattice's
+    # direction noise correlated with the delta, a curvature bias that grows with resolution
+    # (Laplace +6.1, +5.7, +8.6 % at R = 10, 20, 40 dx); four: +3.6, +1.9, +1.6 %. Each pass
+    # also multiplies the curvature of an interface wave of wavelength 10 dx by 0.91 (16 dx: 0.96).
+    normal_smoothing_passes: int = 4
     cfl_acoustic: float = 0.25  # dt <= C h_s / (c + |u|max)
     cfl_viscous: float = 0.125  # dt <= C h_s^2 / nu
     cfl_force: float = 0.25  # dt <= C sqrt(h_s / |a|max)
@@ -135,6 +143,8 @@ class Numerics:
             raise ValueError(f"Numerics.interface_pressure = {self.interface_pressure!r} is unknown: allowed "
                              f"{', '.join(INTERFACE_PRESSURES)}")
         _check_range("Numerics", "support_over_dx", self.support_over_dx, 1.5, 6.0)
+        _check_range("Numerics", "interface_threshold", self.interface_threshold, 0.0, 1.0, lo_open=True)
+        _check_int("Numerics", "normal_smoothing_passes", self.normal_smoothing_passes, 1, 10)
         _check_range("Numerics", "eta_over_h", self.eta_over_h, 0.0, 1.0)
         _check_range("Numerics", "viscous_K", self.viscous_K, 0.0, None, lo_open=True)
         # Up to 10: far beyond the explicit stability limits on purpose, so that `sphstudy stress`

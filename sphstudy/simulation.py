@@ -36,6 +36,8 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.surface_tension_phase = scene.surface_tension_phase
     p.harmonic_viscosity = num.viscosity_mean == "harmonic"
     p.weighted_interface_pressure = num.interface_pressure == "density_weighted"
+    p.interface_threshold = num.interface_threshold
+    p.normal_smoothing_passes = num.normal_smoothing_passes
     st = scene.slice_terms
     p.hoop_curvature = {"off": _core.HoopCurvature.OFF, "paper": _core.HoopCurvature.PAPER,
                         "consistent": _core.HoopCurvature.CONSISTENT}[st.hoop]

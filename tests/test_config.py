@@ -53,6 +53,13 @@ def test_numerics_cfl_range():
         Numerics(cfl_acoustic=10.5)
 
 
+def test_numerics_surface_tension_options_range():
+    with pytest.raises(ValueError, match=r"normal_smoothing_passes = 0 is out of range"):
+        Numerics(normal_smoothing_passes=0)  # 0 would leave the second row's delta without a normal
+    with pytest.raises(ValueError, match=r"interface_threshold = 0.0 is out of range: allowed \(0, 1\]"):
+        Numerics(interface_threshold=0.0)
+
+
 def test_wrong_array_shape(scene):
     with pytest.raises(ValueError, match=r"velocities must be an array of shape"):
         dataclasses.replace(scene, velocities=np.zeros((3, 2)))

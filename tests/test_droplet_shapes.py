@@ -43,8 +43,8 @@ def test_circularity_tells_the_initial_square_from_a_circle():
 
 def test_square_droplet_relaxes_to_a_circle_at_the_laplace_pressure():
     r = square_droplet.run(10, threads=1)
-    # Measured (R = 10 dx, 3 t_r = 3 mu_l R / sigma): circularity 0.877 -> 0.992 (min/max 0.73 ->
-    # 0.978), changing by 4e-4 over the last t_r; dp 0.9 % above sigma / R_eq. Without surface
+    # Measured (R = 10 dx, 3 t_r = 3 mu_l R / sigma): circularity 0.877 -> 0.989 (min/max 0.73 ->
+    # 0.971), changing by 1.1e-3 over the last t_r; dp 1.3 % above sigma / R_eq. Without surface
     # tension the square stays at 0.877 and dp = 0 (error 100 %); with sigma halved the jump is
     # 50 % off, so 3 % (3x the measured error, for the +-2 % acoustic ringing of dp) catches it.
     assert r.extra["circularity_initial"] < 0.9
@@ -57,16 +57,16 @@ def test_square_droplet_relaxes_to_a_circle_at_the_laplace_pressure():
 
 def test_oscillating_droplet_period_against_2d_theory():
     r = oscillating_droplet.run(10, threads=1)
-    # Measured (R = 10 dx, 2 periods): T 4.5 % above theory from the fit, 4.6 % from the zero
-    # crossings (2.7 % and 2.8 % at R = 20 dx). Bound 8 %: sigma off by 20 % moves T by 10 %,
-    # a lost factor 2 by 41 %; without surface tension nothing oscillates (no crossings, T
-    # infinite).
+    # Measured (R = 10 dx, 2 periods): T 1.8 % above theory from the fit, 1.3 % from the zero
+    # crossings (0.43 % and 0.45 % at R = 20 dx; 4.4 % at 10 dx while the delta lacked 7.4 % of
+    # its integral, issue 14). Bound 4 %: sigma off by 10 % moves T by 5 %; without surface
+    # tension nothing oscillates (no crossings, T infinite).
     assert r.extra["zero_crossings"] >= 3
-    assert r.error < 0.08
-    assert r.extra["error_zero_crossings"] < 0.08
-    assert r.extra["amplitude_over_eps_r2"] == pytest.approx(1.0, abs=0.2)
-    # Damping: measured 0.49 of the estimate 4 nu_l / R^2 here (R = 10 dx, 1 thread), 0.05 at
-    # R = 20 dx (see the module docstring): it is mostly the interface band's numerical damping,
-    # so it depends on the resolution and only an upper bound is asserted, about twice the
-    # measured value at this resolution.
-    assert r.extra["damping_over_estimate"] < 1.0
+    assert r.error < 0.04
+    assert r.extra["error_zero_crossings"] < 0.04
+    assert r.extra["amplitude_over_eps_r2"] == pytest.approx(1.0, abs=0.1)  # measured 1.034
+    # Damping: measured 1.21 of the estimate 4 nu_l / R^2 here (R = 10 dx, 1 thread), 1.25 at
+    # R = 20 dx. The estimate is the potential flow's dissipation alone; the gas and the
+    # vortical layer at the interface add to it, so a rate somewhat above it is expected. The
+    # bounds sit a third of the measurement either side of it.
+    assert 0.8 < r.extra["damping_over_estimate"] < 1.6

@@ -39,40 +39,58 @@ def test_hagen_poiseuille_needs_the_cylindrical_correction():
 
 def test_jet_laplace_hoop_term_gives_the_cylinder_pressure():
     r = jet_slice.run_jet(10)
-    # With the hoop term dp = 0.975 sigma / R (2.5 %).  (Its "off" run starts at dp = 0 with
-    # nothing to drive it, so it cannot fail: the control below replaces it.)
-    assert r.error < 0.05
-    # The explanation of its convergence (issue 14): the jump is sigma / R times the integral of
-    # delta R / |y| across the interface, measured from the solver's own delta: 0.9743 against
-    # dp = 0.9750 at n = 10.  The delta itself integrates to 0.926 (not 1) and sits half a
-    # spacing inside R.
+    # With the hoop term dp = 1.063 sigma / R.  (Its "off" run starts at dp = 0 with nothing to
+    # drive it, so it cannot fail: the control below replaces it.)
+    # Why (issue 14): the jump is sigma / R times the integral of delta R / |y| across the
+    # interface, measured from the solver's own delta: 1.0625 against dp = 1.0631 at n = 10.
+    # The delta integrates to 1 (a step of the colour: exact), and its centroid lies 0.57 dx
+    # inside R, where the paper's 1 / |y| is 1 / (R - 0.57 dx): 1.061 / R at n = 10. Before the
+    # second liquid row kept its share of the delta, the integral was 0.926.
     assert r.extra["dp_paper_over_laplace"] == pytest.approx(r.extra["delta_integral_R_over_y"], abs=0.003)
-    assert r.extra["delta_integral"] == pytest.approx(0.926, abs=0.005)
-    assert r.extra["delta_centroid_depth_over_dx"] == pytest.approx(0.5, abs=0.05)
+    assert r.extra["delta_integral"] == pytest.approx(1.0, abs=0.003)
+    assert r.extra["delta_centroid_depth_over_dx"] == pytest.approx(0.57, abs=0.03)
+    assert r.extra["dp_paper_over_laplace"] == pytest.approx(1 / (1 - 0.57 / 10), abs=0.005)
+
+
+def test_jet_laplace_error_falls_with_resolution():
+    # The one error left is of first order (1 / |y| sampled 0.57 dx inside R): it halves when
+    # n doubles. Measured dp / (sigma / R) 1.078 at n = 8, 1.038 at n = 16 (issue 14: before
+    # the delta's fix the error grew, 2.5 % at n = 10 to 5.1 % at n = 20).
+    def error(n):
+        scene = jet_slice.column_scene(n, "paper")
+        sim = jet_slice.settle(scene, jet_slice.RADIUS, 1)
+        exact = scene.phases[0].sigma / jet_slice.RADIUS
+        return jet_slice.column_jump(sim, scene.slice_terms.axis_y, jet_slice.RADIUS) / exact - 1
+
+    coarse, fine = error(8), error(16)
+    assert 0 < fine < 0.6 * coarse
 
 
 def test_jet_column_started_at_the_gas_pressure_produces_the_jump():
     # The liquid starts at the gas pressure (its density rho0 at p_back, dp = 0): the hoop term
-    # must build sigma / R, not keep it.  Measured at n = 6 after 2 viscous times: 1.006 sigma / R
-    # (1.005 at n = 8, 0.989 at n = 10 after 3; the width oscillation has died out by 2).  The
-    # bound allows 2-3 times those deviations; the start is 100 % away from it.
+    # must build sigma / R, not keep it.  Measured at n = 6 after 2 viscous times: 1.091 sigma / R,
+    # against 1 / (1 - 0.57 / 6) = 1.105 for a delta 0.57 dx inside R (the width oscillation has
+    # died out by 2).  The bound allows twice that deviation; the start is 100 % away from it.
     scene = jet_slice.column_scene(6, "paper", start="gas")
     liquid = scene.phases[0]
     assert scene.density[scene.phase == 0] == pytest.approx(liquid.rho0, rel=1e-12)
     sim = jet_slice.settle(scene, jet_slice.RADIUS, 1, 2.0)
     dp = jet_slice.column_jump(sim, scene.slice_terms.axis_y, jet_slice.RADIUS) / (liquid.sigma / jet_slice.RADIUS)
-    assert dp == pytest.approx(1.0, abs=0.03)
+    assert dp == pytest.approx(1 / (1 - 0.57 / 6), abs=0.03)
 
 
 def test_laplace_droplet_started_at_the_gas_pressure_produces_the_jump():
-    # Measured at n = 8 after one viscous time (the droplet is overdamped, Oh = 5): 1.005 sigma / R
-    # from dp = 0 (0.994 when started at the answer).
+    # Measured at n = 8 after one viscous time (the droplet is overdamped, Oh = 5): 1.038 sigma / R
+    # from dp = 0, 1.028 when started at the answer (both above it by the first-order error of
+    # the delta's band inside R); the gas start must reach the answer start's value.
     from sphstudy.cases import droplet, laplace
 
     scene = droplet.droplet_scene("laplace", 8, at_laplace=False)
     assert scene.density[scene.phase == 0] == pytest.approx(scene.phases[0].rho0, rel=1e-12)
     r = laplace.run_one(8, droplet.RADIUS, threads=1, start="gas")
-    assert r["pressure_jump_pa"] / r["laplace_pa"] == pytest.approx(1.0, abs=0.02)
+    kept = laplace.run_one(8, droplet.RADIUS, threads=1, start="answer")
+    assert r["pressure_jump_pa"] / r["laplace_pa"] == pytest.approx(kept["pressure_jump_pa"] / kept["laplace_pa"], abs=0.02)
+    assert 0 < kept["pressure_jump_pa"] / kept["laplace_pa"] - 1 < 0.06
 
 
 def hoop_off_control(hoop: str = "off", n: int = 10) -> tuple[float, float]:
@@ -95,7 +113,7 @@ def test_without_the_hoop_term_the_cylinder_jump_relaxes_away():
     # the slice's interfaces are flat, nothing balances the jump.  Measured after one viscous time
     # (the time the hoop-term run settles for): 1.0 -> -0.023 sigma / R (through -0.23 at 0.3 of
     # it: a damped oscillation of the column's width).  With the hoop term kept on, the same start
-    # ends at 0.975, which the bound rejects.
+    # ends at 1.063, which the bound rejects.
     start, end = hoop_off_control("off")
     assert start == pytest.approx(1.0, abs=1e-6)
     assert abs(end) < 0.05
@@ -103,7 +121,9 @@ def test_without_the_hoop_term_the_cylinder_jump_relaxes_away():
 
 def test_axis_droplet_consistent_hoop_gives_the_sphere_pressure():
     dp, exact, _ = jet_slice.droplet_jump(10, "consistent", 1.0)
-    assert dp / exact == pytest.approx(1.0, abs=0.02)  # measured 0.9997
+    # Measured +5.1 %: both curvatures are taken 0.57 dx inside R, 1 / (1 - 0.057) = +6 %. (It was
+    # -0.03 % while the delta's 7.4 % deficit cancelled that: issue 14.)
+    assert 0 < dp / exact - 1 < 0.08
     dp_paper, _, _ = jet_slice.droplet_jump(10, "paper", 3.0)
     assert dp_paper / exact > 1.1  # the paper's sigma / |y| overestimates it (measured +18 %)
 
@@ -111,8 +131,8 @@ def test_axis_droplet_consistent_hoop_gives_the_sphere_pressure():
 def test_rayleigh_plateau_grows_only_with_the_hoop_term():
     jet = rayleigh_plateau.growth(8, 0.7, "paper", samples=10)
     sheet = rayleigh_plateau.growth(8, 0.7, "off", samples=10)
-    # ka = 0.7: measured 1.13 x Rayleigh's inviscid rate with the hoop term (n = 8, 10 samples);
-    # the bound allows about twice that 13 % deviation.  The sheet without it oscillates and ends
+    # ka = 0.7: measured 1.12 x Rayleigh's inviscid rate with the hoop term (n = 8, 10 samples);
+    # the bound allows about twice that 12 % deviation.  The sheet without it oscillates and ends
     # below its start.
     assert 0.74 < jet["rate_1_s"] / jet["rayleigh_1_s"] < 1.26
     assert jet["amplitude_end"] > 2 * jet["amplitude_start"]

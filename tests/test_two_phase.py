@@ -1,5 +1,7 @@
 """Two-phase flow at density ratio 1000 with surface tension."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -29,18 +31,32 @@ def test_interface_is_found_and_normals_point_into_the_liquid():
     cosine = -(n[has, 0] * rel[has, 0] + n[has, 1] * rel[has, 1]) / np.hypot(rel[has, 0], rel[has, 1])
     assert np.mean(cosine) > 0.98  # n = -r^: mean angle error under 11 degrees on a lattice circle
     # The surface delta integrates to one across the interface: sum V delta = perimeter.
+    # Measured 0.988 at R = 10 dx (1.007 at 20 dx); 0.946 when the second liquid row's share was
+    # dropped with its normal (issue 14), which this bound rejects.
     perimeter = 2 * np.pi * droplet.RADIUS
-    assert np.sum(sim.volume[idx] * n[:, 2]) / perimeter == pytest.approx(1.0, abs=0.08)
+    assert np.sum(sim.volume[idx] * n[:, 2]) / perimeter == pytest.approx(1.0, abs=0.025)
 
 
 def test_laplace_pressure_jump_two_radii():
     r = laplace.run(10)
-    # Measured 0.95 % (R = 10 dx) and 1.5 % (R = 20 dx); the issue's target is 3 % at 20 dx.
-    # Without the normal smoothing the error is 7-10 %, without the tensor divergence 70 %,
-    # without surface tension 100 %.
-    assert r.extra["error_R"] < 0.03
-    assert r.extra["error_R_half"] < 0.06  # 5 particles across: a coarse check of the 1/R law
-    assert r.extra["spurious_velocity_over_sigma_mu"] < 0.2
+    # Measured +3.6 % (R = 10 dx) and +8.2 % (R = 5 dx, same dx): the delta lies on the liquid
+    # side, 0.57 dx inside R, where the curvature is 1 / (R - 0.57 dx), an error of first order
+    # in dx / R (+1.9 % at 20 dx, +1.6 % at 40 dx: results/accuracy/validate_surface_tension.jsonl).
+    # With one smoothing pass of the normals instead of four: +6.1 % and +9.7 %; without surface
+    # tension the error is 100 %.
+    runs = {run["n"]: run["pressure_jump_pa"] / run["laplace_pa"] - 1 for run in r.extra["runs"]}
+    assert 0 < runs[10] < 0.05
+    assert 0 < runs[5] < 0.11  # 5 particles across: a coarse check of the 1/R law
+    assert r.extra["spurious_velocity_over_sigma_mu"] < 0.08  # measured 0.038
+
+
+def test_laplace_error_falls_with_resolution():
+    # A first-order error (the delta's band inside R) halves when R / dx doubles: measured
+    # +3.6 % at R = 10 dx, +1.9 % at 20 dx. With one normal-smoothing pass it did not fall
+    # (+6.1 %, +5.7 %): the lattice's normal noise, correlated with the delta, biases the
+    # curvature by an amount that grows with resolution.
+    coarse, fine = (laplace.run_one(n, droplet.RADIUS, threads=1) for n in (10, 20))
+    assert fine["error"] < 0.65 * coarse["error"]
 
 
 def test_layered_couette():
@@ -66,18 +82,34 @@ def total_momentum(sim) -> np.ndarray:
 
 
 def test_shear_layer_keeps_its_momentum():
-    # Periodic and unforced: pressure, viscous and surface-tension pair forces are antisymmetric
-    # (F_ab = -F_ba), so sum m u cannot change but by round-off.  (This replaces a check that the
-    # sum of constant particle masses stays constant, which could not fail.)  Measured after
-    # 5000 steps: 7.5e-14 of M U_gas in x, 2e-20 in y.  The bound leaves round-off 7x room; a
-    # body force of only 1e-3 m/s^2 over these 15 us drifts y by 1.5e-10 and fails it.
+    # Periodic and unforced, without surface tension: the pressure and viscous pair forces are
+    # antisymmetric (F_ab = -F_ba), so sum m u cannot change but by round-off.  (This replaces a
+    # check that the sum of constant particle masses stays constant, which could not fail.)
+    # Measured after 5000 steps: 9.1e-18 of M U_gas in x, 1.2e-19 in y.  A body force of only
+    # 1e-3 m/s^2 over these 15 us drifts y by 1.5e-10 and fails the bound.
     scene = shear_layer_stress.build_scene(4)
+    liquid, gas = scene.phases
+    scene = dataclasses.replace(scene, phases=(dataclasses.replace(liquid, sigma=0.0), gas))
     sim = Simulation(scene, threads=1)
     start = total_momentum(sim)
     scale = float(np.sum(sim.mass)) * shear_layer_stress.U_GAS
     sim.step(5000)
     drift = np.abs(total_momentum(sim) - start) / scale
-    assert np.all(drift < 5e-13), drift
+    assert np.all(drift < 1e-15), drift
+
+
+def test_shear_layer_with_surface_tension_keeps_its_momentum_nearly():
+    # The surface-tension force (Adami's continuum surface force) acts per particle, not per
+    # pair, so it conserves momentum only as far as the net force on a closed (here periodic,
+    # flat) interface vanishes discretely.  Measured after 5000 steps: 2.6e-8 of M U_gas in x
+    # (7.5e-14 while the liquid's second row had no delta; 4.1e-8 with one smoothing pass of
+    # the normals), 2e-18 in y, where the two interfaces mirror each other.
+    sim = Simulation(shear_layer_stress.build_scene(4), threads=1)
+    start = total_momentum(sim)
+    scale = float(np.sum(sim.mass)) * shear_layer_stress.U_GAS
+    sim.step(5000)
+    drift = np.abs(total_momentum(sim) - start) / scale
+    assert drift[0] < 5e-8 and drift[1] < 1e-16, drift
 
 
 def test_stability_map_reports_each_run():

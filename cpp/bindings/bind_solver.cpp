@@ -138,6 +138,8 @@ void bind_solver(py::module_& m) {
       .def_readwrite("max_speed", &SolverParams::max_speed)
       .def_readwrite("surface_tension_phase", &SolverParams::surface_tension_phase)
       .def_readwrite("weighted_interface_pressure", &SolverParams::weighted_interface_pressure)
+      .def_readwrite("interface_threshold", &SolverParams::interface_threshold)
+      .def_readwrite("normal_smoothing_passes", &SolverParams::normal_smoothing_passes)
       .def_readwrite("harmonic_viscosity", &SolverParams::harmonic_viscosity)
       .def_readwrite("hoop_curvature", &SolverParams::hoop_curvature)
       .def_readwrite("cylindrical_viscosity", &SolverParams::cylindrical_viscosity)
@@ -235,6 +237,10 @@ void bind_solver(py::module_& m) {
         const auto& v = s.interface_normals();
         return py::array_t<Real>({static_cast<py::ssize_t>(v.size() / 3), py::ssize_t{3}}, v.data());
       }, "(n, 3) interface normal (nx, ny) and delta = |grad C| [1/m] per particle (a copy).")
+      .def_property_readonly("interface_valid", [](const Solver& s) {
+        const auto& v = s.interface_valid();
+        return py::array_t<std::uint8_t>(static_cast<py::ssize_t>(v.size()), v.data());
+      }, "1 per particle whose own normal enters the curvature, 0 otherwise (a copy).")
       .def("timers", [](const Solver& s) {
         const auto& t = s.timers();
         py::dict d;

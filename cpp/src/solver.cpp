@@ -160,8 +160,9 @@ void Solver::compute_state(const Kernel& kernel) {
     compute_forces(kernel, MorrisViscosity{});
   if (surface_tension_) {
     terms::interface_normals_adami2010(ps_, nl_, params_.domain, kernel, params_.surface_tension_phase, interface_,
-                                       active_);
-    terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_, active_);
+                                       active_, params_.interface_threshold);
+    for (int pass = 0; pass < params_.normal_smoothing_passes; ++pass)
+      terms::smooth_normals(ps_, nl_, params_.domain, kernel, interface_, normal_scratch_, active_);
     terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, active_, params_.hoop_curvature,
                                      slice_geometry());
   }

@@ -104,13 +104,13 @@ def run_jet(n: int = 10, threads: int | None = None, numerics=None, start: str =
     """The column with the paper's, the consistent and no hoop term; ``start`` "gas" starts the
     liquid at the gas pressure (the jump must be produced), "answer" at sigma / R above it.
 
-    Why the error does not fall with n (issue 14): the pressure jump the hoop term holds is
-    sigma / R times the integral of delta R / |y| across the interface (``delta_moments``). The
-    delta of the density-weighted colour gradient (Adami 2010) integrates to 0.926, not 1, at
-    every resolution, and it sits on the liquid side, half a spacing inside R, where 1 / |y| is
-    (1 + dx / 2R) / R: dp / (sigma / R) = 0.926 (1 + 1 / 2n), 0.974 at n = 10, 0.949 at 20,
-    0.937 at 40 (measured 0.975, 0.949, 0.936). The error tends to the delta's 7.4 % deficit; at
-    n = 10 the two errors partly cancel.
+    Its convergence (issue 14): the pressure jump the hoop term holds is sigma / R times the
+    integral of delta R / |y| across the interface (``delta_moments``). The delta of the
+    density-weighted colour gradient (Adami 2010) integrates to 1.0007 across a flat interface
+    and its centroid lies 0.57 dx inside R, where 1 / |y| = 1 / (R - 0.57 dx): dp / (sigma / R)
+    1.061, 1.029, 1.014 at n = 10, 20, 40 (measured 1.063, 1.030, 1.015), an error of first order.
+    Until the second liquid row kept its share of the delta (InterfaceField::valid) the integral
+    was 0.926 and the error grew with n, to its 7.4 % deficit.
     """
     _check_start(start)
     t0 = time.perf_counter()

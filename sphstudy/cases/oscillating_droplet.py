@@ -23,12 +23,13 @@ energy (Lamb's method, in 2D): approximate, as it neglects the gas (mu_g / mu_l 
 the vortical layer at the interface. The SPH viscous term is a Laplacian of the velocity, which
 vanishes on a potential flow: the damping it gives comes from the interface band (and the
 particle noise). The
-measured rate is 0.49 (R = 10 dx) and 0.045 (R = 20 dx) of the estimate
-(results/accuracy/validate_oscillating_droplet.jsonl), and the amplitude does not
-decay monotonically (at R = 20 dx: 1, -0.91, 0.88, -0.97 at the first half periods): something,
-probably the interface's particle noise, feeds the mode about as fast as viscosity drains it
-(not established). The half periods scatter by up to 5 % about their mean at R = 5 um
-(reported as `half_periods_over_theory`), so the fit over the whole run is the measurement.
+measured rate is 1.21 (R = 10 dx) and 1.25 (R = 20 dx) of the estimate
+(results/accuracy/validate_oscillating_droplet.jsonl), above it as the neglected gas and
+interface layer make it. (While the surface delta lacked 7.4 % of its integral and the normals
+were smoothed once, issue 14, it was 0.49 and 0.045, the amplitude did not decay monotonically
+and the half periods scattered by 5 %.) The half periods now lie within 1 % of the theory at
+R = 20 dx and 4 % at 10 dx (reported as `half_periods_over_theory`); the fit over the whole run
+is the measurement.
 
 Radius: R = 5 um, smaller than `droplet.RADIUS`, because the gas's real speed of sound sets the
 step (dt = 0.25 dx / 340 m/s) while the period grows as R^(3/2): the steps per period are about
@@ -38,8 +39,8 @@ and 4.6 % at 20 um (2 periods): a size effect below 5 um, cause not established;
 it has levelled off. It is not the liquid's compressibility in the theory ((omega R / c_l)^2 / 24
 = 0.1 % at 5 um), nor the time step (halving cfl_acoustic at 5 um left the signal unchanged to
 3 digits); a stiffer liquid (c_l = 150 m/s at 5 um) made the signal far noisier, not cleaner.
-Measured with the defaults (2 periods): 4.5 % at R = 10 dx, 2.7 % at R = 20 dx (0.7 % from the
-first 1.5 periods alone).
+Measured with the defaults (2 periods): 1.8 % at R = 10 dx, 0.43 % at R = 20 dx (4.5 % and 2.7 %
+before the delta's fix; the size-effect figures above were measured before it).
 """
 
 from __future__ import annotations

@@ -46,6 +46,11 @@ struct SolverParams {
   // Pressure of a pair of particles of different phases: the density-weighted mean of Hu &
   // Adams 2006 (true) or the plain sum of the paper's Eq. 7 (false).
   bool weighted_interface_pressure = true;
+  // Least plain colour gradient |grad C| h_s of a particle whose own normal enters the
+  // curvature; those below it keep their delta and borrow the normal (InterfaceField::valid).
+  Real interface_threshold = 0.05;
+  // Passes of smooth_normals before the curvature (surface_tension_adami2010.hpp).
+  int normal_smoothing_passes = 4;
   // Inter-particle viscosity of two phases: the paper's density-weighted mean (false) or the
   // harmonic mean (true).
   bool harmonic_viscosity = false;
@@ -104,6 +109,7 @@ class Solver {
   // Fluid particles within one support of another phase (empty without surface tension).
   const std::vector<Index>& interface_particles() const { return interface_.particles; }
   const std::vector<Real>& interface_normals() const { return interface_.normal; }
+  const std::vector<std::uint8_t>& interface_valid() const { return interface_.valid; }
   double mean_neighbors() const { return nl_.mean_count(); }
   std::size_t bytes_per_particle() const;
   std::vector<Index> neighbors_of(Index i) const;

@@ -42,7 +42,14 @@ enum class HoopCurvature : std::int32_t {
 
 struct InterfaceField {
   std::vector<Index> particles;  // fluid particles within one support of another phase
-  std::vector<Real> normal;      // (nx, ny, delta) per particle; n = 0: no valid normal
+  std::vector<Real> normal;      // (nx, ny, delta) per particle; n = 0: no normal
+  // 1 where the particle's own colour gradient is above the noise threshold: only these
+  // normals are smoothed and differentiated for the curvature. The others near the interface
+  // (the second row of the liquid, two spacings from the gas, whose plain gradient comes from
+  // the support's edge alone and is 0.037 / h on a flat lattice) keep their share of the delta,
+  // 7.4 % of its integral on a flat interface, and take the smoothed normal and the curvature
+  // of their valid neighbours: dropping that share made the delta integrate to 0.926.
+  std::vector<std::uint8_t> valid;
 };
 
 inline Real colour(const Particles& ps, Index i, std::int32_t phase) { return ps.phase[i] == phase ? 1.0 : 0.0; }
@@ -50,11 +57,12 @@ inline Real colour(const Particles& ps, Index i, std::int32_t phase) { return ps
 template <class Kernel>
 void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, const Domain& dom,
                                  const Kernel& kernel, std::int32_t phase, InterfaceField& itf,
-                                 const ActivePairs& active) {
+                                 const ActivePairs& active, Real threshold_h = 0.05) {
   const Index n = ps.size();
   itf.normal.assign(3 * static_cast<std::size_t>(n), 0.0);
-  // |grad C| below this is noise from an incomplete support, not an interface.
-  const Real threshold = 0.05 / kernel.h;
+  itf.valid.assign(static_cast<std::size_t>(n), 0);
+  // A plain |grad C| below this is too few neighbours of the other phase for a direction.
+  const Real threshold = threshold_h / kernel.h;
   const Index m = static_cast<Index>(itf.particles.size());
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < m; ++k) {
@@ -80,19 +88,26 @@ void interface_normals_adami2010(const Particles& ps, const NeighborList& nl, co
       uy += vv * cm * dy;
     });
     const Real plain = std::hypot(ux, uy) / Va;
+    Real* out = &itf.normal[3 * static_cast<std::size_t>(a)];
+    out[2] = std::hypot(gx, gy) / Va;
     if (plain > threshold) {
-      Real* out = &itf.normal[3 * static_cast<std::size_t>(a)];
       out[0] = ux / (plain * Va);
       out[1] = uy / (plain * Va);
-      out[2] = std::hypot(gx, gy) / Va;
+      itf.valid[static_cast<std::size_t>(a)] = 1;
     }
   }
 }
 
-// One kernel-weighted average of the normals over neighbours that have one, renormalised.
-// The colour gradient of particles on a lattice has a direction noise of about 8 degrees
-// whatever the resolution, and the divergence of that noise grows as 1 / dx: smoothing once
-// over the support removes most of it at no cost away from the interface.
+// One kernel-weighted average of the normals over neighbours with a valid one, renormalised;
+// the solver applies it SolverParams::normal_smoothing_passes times. The colour gradient of
+// particles on a lattice has a direction noise of about 8 degrees whatever the resolution (5.4
+// after one pass), and the divergence of that noise grows as 1 / dx. It does not average out:
+// it is correlated with the delta (a particle at a convex step of the staircase has more
+// neighbours of the other phase and a normal that turns faster), so the delta-weighted
+// curvature of a lattice droplet is biased, by +4.5, +7.0 and +10 % at R = 10, 20 and 40 dx
+// after one pass and +0.6, +1.3, +1.4 % after four. The cost of a pass: it multiplies the
+// curvature of an interface wave of wavelength 10 dx by 0.91 and of 16 dx by 0.96 (the
+// kernel's transfer function on the lattice).
 template <class Kernel>
 void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                     InterfaceField& itf, std::vector<Real>& scratch, const ActivePairs& active) {
@@ -104,17 +119,19 @@ void smooth_normals(const Particles& ps, const NeighborList& nl, const Domain& d
   for (Index k = 0; k < m; ++k) {
     const Index a = itf.particles[k];
     const Real* na = &src[3 * static_cast<std::size_t>(a)];
-    if (na[0] == 0.0 && na[1] == 0.0) continue;
+    if (na[2] == 0.0) continue;  // no delta, no force: its normal is never used
     const Real xa = ps.pos[2 * a], ya = ps.pos[2 * a + 1];
     const PeriodicWrap wrap(dom);
-    Real sx = ps.vol[a] * W0 * na[0], sy = ps.vol[a] * W0 * na[1];
+    const Real self = itf.valid[static_cast<std::size_t>(a)] ? ps.vol[a] * W0 : 0.0;
+    Real sx = self * na[0], sy = self * na[1];
     // Only the entries inside the support: the skin's pairs add exactly zero.
     for_each_active(nl, active, a, [&](const Index b) {
+      if (!itf.valid[static_cast<std::size_t>(b)]) return;  // a borrowed normal is not passed on
       const Real* nbv = &src[3 * static_cast<std::size_t>(b)];
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       wrap(dx, dy);
       const Real w = ps.vol[b] * kernel.W(std::sqrt(dx * dx + dy * dy));
-      sx += w * nbv[0];  // zero for neighbours without a normal
+      sx += w * nbv[0];
       sy += w * nbv[1];
     });
     const Real len = std::hypot(sx, sy);
@@ -147,8 +164,8 @@ void surface_tension_adami2010(Particles& ps, const NeighborList& nl, const Doma
     Real a00 = 0, a01 = 0, a11 = 0;          // A (symmetric)
     // Only the entries inside the support: the skin's pairs add exactly zero.
     for_each_active(nl, active, a, [&](const Index b) {
+      if (!itf.valid[static_cast<std::size_t>(b)]) return;  // only neighbours with a valid normal (phi_ab)
       const Real* nbv = &nrm[3 * static_cast<std::size_t>(b)];
-      if (nbv[0] == 0.0 && nbv[1] == 0.0) return;  // only neighbours with a normal (phi_ab)
       Real dx = xa - ps.pos[2 * b], dy = ya - ps.pos[2 * b + 1];
       wrap(dx, dy);
       const Real w = kernel.dW_over_r(std::sqrt(dx * dx + dy * dy)) * ps.vol[b];
