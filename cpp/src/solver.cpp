@@ -150,8 +150,16 @@ void Solver::compute_state(const Kernel& kernel) {
   double t1 = omp_get_wtime();
   timers_.density += t1 - t0;
   const bool characteristic = params_.open_boundaries.outlet.enabled && params_.open_boundaries.outlet.characteristic;
-  boundary::update_walls_adami2012(ps_, nl_, params_.domain, kernel, params_.body_force, params_.p_back,
-                                   ghost_vel_, characteristic ? &outlet_ : nullptr);
+  // A scene of fluid alone (a periodic box) skips the pass and its parallel region; the scan is
+  // redone every step because kinds are writable from Python.
+  const bool boundary_particles = std::any_of(ps_.kind.begin(), ps_.kind.end(), [](std::int32_t k) {
+    return k != static_cast<std::int32_t>(Kind::Fluid);
+  });
+  if (boundary_particles)
+    boundary::update_walls_adami2012(ps_, nl_, params_.domain, kernel, params_.body_force, params_.p_back,
+                                     ghost_vel_, characteristic ? &outlet_ : nullptr);
+  else
+    ghost_vel_.resize(2 * static_cast<std::size_t>(ps_.size()));  // never read, but a valid array
   t0 = omp_get_wtime();
   timers_.walls += t0 - t1;
   if (params_.viscosity == ViscosityKind::Macia2011)
