@@ -7,7 +7,7 @@ import pytest
 
 from sphstudy import _core
 from sphstudy.cases import poiseuille, taylor_green
-from sphstudy.config import Numerics
+from sphstudy.config import KIND_CODES, Numerics
 from sphstudy.simulation import NumericalBlowUp, Simulation
 
 
@@ -71,8 +71,12 @@ def test_neighbour_lists_match_brute_force(periodic):
     sim = Simulation(dataclasses.replace(scene, positions=pos))
     lengths = [hi[d] - lo[d] if scene.periodic[d] else None for d in range(2)]
     expected = brute_force_pairs(np.array(sim.positions), sim._solver.list_radius, lengths)
+    # A wall particle lists only its fluid-like neighbours (the walls pass reads no other).
+    wall = np.isin(sim.kind, (KIND_CODES["wall"], KIND_CODES["slip_wall"]))
+    assert wall.any() == (periodic == (True, False))
     for i in range(sim.n_particles):
-        assert set(sim._solver.neighbors_of(i)) == expected[i], f"particle {i}"
+        want = {j for j in expected[i] if not wall[j]} if wall[i] else expected[i]
+        assert set(sim._solver.neighbors_of(i)) == want, f"particle {i}"
 
 
 def test_fields_are_views_not_copies():

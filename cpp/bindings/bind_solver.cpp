@@ -228,7 +228,8 @@ void bind_solver(py::module_& m) {
         d["binding"] = std::string(L.binding());
         return d;
       })
-      .def("neighbors_of", &Solver::neighbors_of, py::arg("i"))
+      .def("neighbors_of", &Solver::neighbors_of, py::arg("i"),
+           "Particle i's neighbour list (support + skin); a wall particle's holds its fluid-like neighbours only.")
       .def_property_readonly("interface_particles", [](const Solver& s) {
         const auto& v = s.interface_particles();
         return py::array_t<Index>(static_cast<py::ssize_t>(v.size()), v.data());

@@ -62,8 +62,9 @@ namespace {
 
 // The candidates s in [s0, s1) of one cell that particle i keeps, appended to out in cell
 // order; returns how many. Branch-free: every candidate is written, and the count advances by
-// the test's outcome (out has room for every candidate, plus simd::W).
-template <bool UseGroups>
+// the test's outcome (out has room for every candidate, plus simd::W). FluidOnly: keep only
+// fluid-like candidates (the list of a wall particle).
+template <bool UseGroups, bool FluidOnly>
 int append_cell(const CellGrid& grid, const PeriodicWrap& wrap, Index i, Real xi, Real yi, std::int32_t gi,
                 std::int32_t ki, Real r2max, Index s0, Index s1, Index* out) {
   const Real *sx = grid.sorted_x(), *sy = grid.sorted_y();
@@ -84,13 +85,17 @@ int append_cell(const CellGrid& grid, const PeriodicWrap& wrap, Index i, Real xi
     wrap(dx, dy);
     const I j = load_first(sorted + s, lanes_in);
     M keep = lanes_in & (dx * dx + dy * dy < D(r2max)) & (j != iv);
-    if constexpr (UseGroups) {
-      // NeighborList::visible, lane by lane.
-      const I gj = load_first(sg + s, lanes_in), kj = load_first(sk + s, lanes_in);
+    if constexpr (UseGroups || FluidOnly) {
+      const I kj = load_first(sk + s, lanes_in);
       const M fluid_like_j = andnot((kj == wall) | (kj == slip), lanes_in);
-      M vis = (gj == giv);
-      if (is_fluid_like(ki)) vis = vis | (fluid_like_j & ((giv == zero) | (gj == zero)));
-      keep = keep & vis;
+      if constexpr (UseGroups) {
+        // NeighborList::visible, lane by lane.
+        const I gj = load_first(sg + s, lanes_in);
+        M vis = (gj == giv);
+        if (is_fluid_like(ki)) vis = vis | (fluid_like_j & ((giv == zero) | (gj == zero)));
+        keep = keep & vis;
+      }
+      if constexpr (FluidOnly) keep = keep & fluid_like_j;
     }
     c += compress_store(out + c, j, keep);
   }
@@ -101,6 +106,7 @@ int append_cell(const CellGrid& grid, const PeriodicWrap& wrap, Index i, Real xi
     wrap(dx, dy);
     bool keep = (dx * dx + dy * dy < r2max) & (j != i);
     if constexpr (UseGroups) keep = keep & NeighborList::visible(gi, ki, sg[s], sk[s]);
+    if constexpr (FluidOnly) keep = keep & is_fluid_like(sk[s]);
     out[c] = j;
     c += keep;
   }
@@ -111,7 +117,7 @@ int append_cell(const CellGrid& grid, const PeriodicWrap& wrap, Index i, Real xi
 }  // namespace
 
 template <bool UseGroups>
-void NeighborList::build_impl(const Particles& ps, const CellGrid& grid, Real support) {
+void NeighborList::build_impl(const Particles& ps, const CellGrid& grid, Real support, bool fluid_only_walls) {
   const Index n = ps.size();
   const Real r2max = support * support;
   const Domain& dom = grid.domain();
@@ -138,10 +144,17 @@ void NeighborList::build_impl(const Particles& ps, const CellGrid& grid, Real su
         // In a fixed cell order and, inside a cell, in cell order: the list does not depend on
         // the thread count.
         int c = 0;
-        grid.for_each_stencil_cell(cx, cy, [&](int cell) {
-          c += append_cell<UseGroups>(grid, wrap, i, xi, yi, gi, ki, r2max, start[cell], start[cell + 1],
-                                      buf.data() + c);
-        });
+        if (fluid_only_walls && !is_fluid_like(ki)) {
+          grid.for_each_stencil_cell(cx, cy, [&](int cell) {
+            c += append_cell<UseGroups, true>(grid, wrap, i, xi, yi, gi, ki, r2max, start[cell], start[cell + 1],
+                                              buf.data() + c);
+          });
+        } else {
+          grid.for_each_stencil_cell(cx, cy, [&](int cell) {
+            c += append_cell<UseGroups, false>(grid, wrap, i, xi, yi, gi, ki, r2max, start[cell], start[cell + 1],
+                                               buf.data() + c);
+          });
+        }
         std::copy(buf.begin(), buf.begin() + std::min(c, stride_), &index_[static_cast<std::size_t>(i) * stride_]);
         count_[i] = c;
         overflow = std::max(overflow, c);
@@ -152,12 +165,13 @@ void NeighborList::build_impl(const Particles& ps, const CellGrid& grid, Real su
   }
 }
 
-void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support, bool use_groups) {
+void NeighborList::build(const Particles& ps, const CellGrid& grid, Real support, bool use_groups,
+                         bool fluid_only_walls) {
   // Two compiled loops: a scene without groups does not pay for the visibility test.
   if (use_groups)
-    build_impl<true>(ps, grid, support);
+    build_impl<true>(ps, grid, support, fluid_only_walls);
   else
-    build_impl<false>(ps, grid, support);
+    build_impl<false>(ps, grid, support, fluid_only_walls);
 }
 
 double NeighborList::mean_count() const {

@@ -112,7 +112,7 @@ void Solver::rebuild_neighbors(bool force) {
     grid_.build(ps_, params_.domain, radius);
     last_reorder_step_ = steps_;
   }
-  nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  nl_.build(ps_, grid_, radius, params_.visibility_groups, /*fluid_only_walls=*/!full_wall_lists_);
   active_.resize(ps_.size(), nl_.stride());
   pos_at_build_ = ps_.pos;
   travel_since_build_ = 0.0;
@@ -122,7 +122,11 @@ void Solver::rebuild_neighbors(bool force) {
 
 std::vector<Real> Solver::summation_volumes() {
   check_in_domain();
+  // The walls' volumes sum over their wall neighbours too: lists with every pair, this once
+  // (the next rebuild drops the wall-wall pairs again).
+  full_wall_lists_ = true;
   rebuild_neighbors(/*force=*/true);
+  full_wall_lists_ = false;
   with_kernel(params_, [&](const auto& k) {
     density_and_pressure(ps_, nl_, params_.domain, k, phases_, params_.p_back, /*all_kinds=*/true);
   });
@@ -499,7 +503,7 @@ void Solver::restore(Real time, long steps, long list_builds, long last_reorder_
   std::copy(positions_at_build.begin(), positions_at_build.end(), ps_.pos.begin());
   const Real radius = list_radius();
   grid_.build(ps_, params_.domain, radius);
-  nl_.build(ps_, grid_, radius, params_.visibility_groups);
+  nl_.build(ps_, grid_, radius, params_.visibility_groups, /*fluid_only_walls=*/!full_wall_lists_);
   active_.resize(ps_.size(), nl_.stride());
   pos_at_build_ = positions_at_build;
   std::copy(now.begin(), now.end(), ps_.pos.begin());

@@ -68,8 +68,12 @@ class CellGrid {
 class NeighborList {
  public:
   // Builds the lists of every particle within `support` (strictly closer than it).
-  // With `use_groups`, a pair is kept only if it is visible (see `visible`).
-  void build(const Particles& ps, const CellGrid& grid, Real support, bool use_groups = false);
+  // With `use_groups`, a pair is kept only if it is visible (see `visible`). With
+  // `fluid_only_walls`, a wall particle (Wall, SlipWall) lists only its fluid-like neighbours,
+  // the only ones the walls pass reads; the wall-wall pairs are wanted only when the walls'
+  // own volumes are summed (Solver::summation_volumes).
+  void build(const Particles& ps, const CellGrid& grid, Real support, bool use_groups = false,
+             bool fluid_only_walls = false);
   // Two particles interact if they are in the same group, or if both are fluid-like and one of
   // them is in group 0 (the open cavity). So a duct's fluid sees only its own walls and the
   // free fluid beyond the nozzle exit, never another duct through a separator thinner than the
@@ -89,7 +93,7 @@ class NeighborList {
 
  private:
   template <bool UseGroups>
-  void build_impl(const Particles& ps, const CellGrid& grid, Real support);
+  void build_impl(const Particles& ps, const CellGrid& grid, Real support, bool fluid_only_walls);
   int stride_ = 0;
   std::vector<Index> count_, index_;
 };

@@ -112,6 +112,7 @@ class Solver {
   const std::vector<std::uint8_t>& interface_valid() const { return interface_.valid; }
   double mean_neighbors() const { return nl_.mean_count(); }
   std::size_t bytes_per_particle() const;
+  // Particle i's list; a wall particle's holds its fluid-like neighbours only.
   std::vector<Index> neighbors_of(Index i) const;
   void set_time(Real t) { time_ = t; }
   // Call after adding, removing or moving particles by hand: the next step rebuilds the lists.
@@ -172,6 +173,7 @@ class Solver {
   Real sigma_ = 0.0, rho_sigma_ = 0.0;
   std::vector<std::uint8_t> near_interface_;
   terms::InterfaceField interface_;
+  bool full_wall_lists_ = false;  // the next list build keeps wall-wall pairs (summation_volumes)
   std::vector<Real> normal_scratch_;
   Real time_ = 0.0, dt_ = 0.0, c_max_ = 0.0, nu_max_ = 0.0, max_speed_ = 0.0;
   long steps_ = 0;
