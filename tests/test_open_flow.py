@@ -130,3 +130,18 @@ def test_open_channel_develops_the_poiseuille_profile():
     assert r.extra["pressure_gradient_error"] < 0.2
     assert r.extra["first_pulse_pa"] == pytest.approx(open_channel.piston_pressure(), rel=0.25)
     assert r.extra["fluid_count_change_second_half"] < 0.03
+
+
+def test_shifting_leaves_the_exit_outlet_and_interface_bands_alone(tmp_path):
+    # AG6 at the smoke spacing with shifting A = 2: before the bands by the release plane, the
+    # outlet and the liquid interface were left unshifted, a gas particle inside the lower slot
+    # reached 3,400 m/s at 0.40 ms (step 1956). With them it ran to 1.5 ms, and all four demo
+    # cases to 3 ms (results/open_flow/shifting/runs.jsonl); 0.5 ms here passes that failure.
+    from sphstudy.atomizer.presets import preset
+    from sphstudy.atomizer.run import AtomizerRun
+
+    assert SCHEMES["quiet_shifting"].numerics.shifting == 2.0
+    p = preset("smoke").replace(t_end=0.5e-3, threads=1)
+    record = AtomizerRun("AG6", p, tmp_path, progress=False, scheme="quiet_shifting").run()
+    assert record["t_end_s"] == pytest.approx(0.5e-3)
+    assert record["mass_balance"]["relative_residual_max"] < 1e-12

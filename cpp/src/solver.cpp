@@ -235,13 +235,27 @@ void Solver::apply_shifting(Real dt) {
   const Real cap = 0.1 * h;
   const Index n = ps_.size();
   const Domain& dom = params_.domain;
+  // Nor the fluid within three supports beyond the ducts' release plane: there it has just left
+  // a duct, beside fluid that still sees the duct's walls, and shifting it blew up the gas slots
+  // of PL6 and AG6 (0.4-0.8 ms at 0.4 mm with A = 2; both ran to 3 ms once this band was left
+  // alone: results/open_flow/shifting/).
+  // Likewise the fluid within three supports of the outlet plane, where the liquid cases blew up
+  // beside the outflow buffer (PL6 at 1.1 ms, AL2M5 at 1.9 ms at 0.3 mm with A = 2).
+  const Real band = 3.0 * params_.support_over_dx * params_.dx;
+  const Real release_x = params_.open_boundaries.release_x;
+  const Real shift_from_x = std::isfinite(release_x) ? release_x + band : -std::numeric_limits<Real>::infinity();
+  const boundary::Outlet& outlet = params_.open_boundaries.outlet;
   Real shift_max = 0;
 #pragma omp parallel for schedule(static) reduction(max : shift_max)
   for (Index i = 0; i < n; ++i) {
     // Only the open fluid (visibility group 0) is shifted: the fluid of a duct sees part of its
     // surroundings (walls thinner than the support, another duct's flow), so its residue grad C
     // measures that cut, not disorder (shifting it blew up the gas slot of PL6 at 0.93 ms).
-    if (!ps_.is_fluid(i) || ps_.group[i] != 0) continue;
+    if (!ps_.is_fluid(i) || ps_.group[i] != 0 || ps_.pos[2 * i] < shift_from_x) continue;
+    if (!near_interface_.empty() && near_interface_[i]) continue;
+    if (outlet.enabled && (ps_.pos[2 * i] - outlet.origin.x()) * outlet.direction.x() +
+                                  (ps_.pos[2 * i + 1] - outlet.origin.y()) * outlet.direction.y() > -band)
+      continue;
     const Real* g = &grad_c_[6 * static_cast<std::size_t>(i)];
     Real sx = -scale * g[0], sy = -scale * g[1];
     const Real len = std::hypot(sx, sy);

@@ -7,12 +7,14 @@ regularisation beyond Eq. 7); ``quiet`` replaces them with a non-reflecting, bid
 outlet, an inflow ramp over several acoustic crossings of the cavity (so that the start-up
 pulse, about rho c U / 2 for an impulsive start, neither arises at full strength nor stays
 trapped in the cavity), Monaghan's artificial viscosity in the gas and a background pressure
-five times the paper-scheme's.
+five times the paper-scheme's. ``quiet_shifting`` is ``quiet`` with particle shifting (A = 2) in
+the open gas away from the duct exits, the outlet and the liquid interface.
 ``sphstudy run --scheme NAME``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -76,15 +78,17 @@ ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
 # spacing over 1-3 ms it kept every gas pressure positive (lowest 21-23 kPa absolute against
 # -14 to -15 kPa at 1 rho_g U_g^2) and lowered the co-flow RMS of PL6 from 8.5 % to 7.6 % of U_g
 # (measured; the README's open-flow table).
-# No particle shifting in the quiet scheme: with A = 2 (zeroed beside walls and buffers, and in
-# the ducts) the gas of PG6 was quieter still (co-flow RMS 3.7 % of U_g against 4.7 %, no
-# negative pressure), but PL6 and AG6 blew up in their gas slots at 0.55-0.93 ms at the smoke
-# spacing, wherever shifting was allowed to act; without it both ran to 3 ms (measured; the
-# README's open-flow table).
+# No particle shifting in the quiet scheme. ``quiet_shifting`` adds it (A = 2). Shifting acts
+# only on the open fluid away from the release plane, the outlet and the liquid interface
+# (Solver::apply_shifting). Without those bands PL6 and AG6 blew up in their gas slots, and the
+# liquid cases beside the outlet and at the interface. With them all four demo cases ran to
+# 3 ms, the co-flow RMS 0.4-0.9 points of U_g lower than without shifting: too little to make
+# it the default yet (results/open_flow/shifting/, the README's open-flow section).
+_QUIET = dict(outlet="characteristic", ramp_crossings=4.0, gas_artificial_viscosity=0.01, p_back_over_dynamic=5.0)
 SCHEMES = {s.name: s for s in (
     Scheme("paper", ATOMIZER_NUMERICS, outlet="pressure", ramp_crossings=0.0),
-    Scheme("quiet", ATOMIZER_NUMERICS, outlet="characteristic", ramp_crossings=4.0, gas_artificial_viscosity=0.01,
-           p_back_over_dynamic=5.0),
+    Scheme("quiet", ATOMIZER_NUMERICS, **_QUIET),
+    Scheme("quiet_shifting", dataclasses.replace(ATOMIZER_NUMERICS, shifting=2.0), **_QUIET),
 )}
 DEFAULT_SCHEME = "quiet"
 
