@@ -119,15 +119,16 @@ def test_bad_scheme_is_refused(capsys):
 
 def test_open_channel_develops_the_poiseuille_profile():
     # Gas at Mach 0.15 from a velocity inlet to the characteristic outlet, n = 10 across H
-    # (`sphstudy validate open_channel --n 10`: 5 s). Bounds at about twice the measured values:
-    # row-mean profile error 6.4 % (2.0 % at n = 20), pressure gradient 9.2 % too steep (9.0 %
-    # at n = 20, the cause still open; README), first pulse 13 % below the inviscid piston (the
-    # no-slip walls at Re = 40 take part of it), particle count range 1.6 %.
+    # (`sphstudy validate open_channel --n 10`: 2-5 s). Bounds at about twice the measured values:
+    # row-mean profile error 5.4 % (2.1 % at n = 20), first pulse 13 % below the inviscid piston
+    # (the no-slip walls at Re = 40 take part of it), particle count range 1.8 %. The pressure
+    # gradient is 0.3 % too steep (1.1 % at n = 20): the 3 % is the bound. It was 9 %
+    # while shifting acted beside the outlet, which this bound rejects.
     from sphstudy.cases import open_channel
 
     r = open_channel.run(n=10, threads=2)
-    assert r.error < 0.13
-    assert r.extra["pressure_gradient_error"] < 0.2
+    assert r.error < 0.11
+    assert abs(r.extra["pressure_gradient_error"]) < 0.03
     assert r.extra["first_pulse_pa"] == pytest.approx(open_channel.piston_pressure(), rel=0.25)
     assert r.extra["fluid_count_change_second_half"] < 0.03
 

@@ -47,8 +47,9 @@ MU = RHO0 * U_B * H / REYNOLDS
 # A quarter of the dynamic pressure: the background pressure times the zeroth-order residue of
 # rows sliding past each other is a drag (Wang & Hu 2025; the poiseuille case). Single snapshots
 # at n = 20 gave the pressure gradient 11 % too steep with p_back = rho U_b^2, 1.0 % with a
-# quarter of it and 3.4 % with none; averaged over the second half it is 9 % with a quarter, so
-# that comparison was within the snapshots' 7 % scatter and the cause is still open.
+# quarter of it and 3.4 % with none; averaged over the second half it was 9 % with a quarter.
+# The cause was shifting beside the outlet: left alone within three supports of it
+# (Solver::apply_shifting), the gradient is 0.3 % (n = 10) and 1.1 % (n = 20) too steep.
 P_BACK = 0.25 * RHO0 * U_B**2
 T_END = 0.75 * H**2 / (MU / RHO0)  # 1.18 ms: the slowest viscous mode has decayed to exp(-0.75 pi^2)
 PULSE_X = 2.0  # x / H of the pulse probe
