@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 #: The simulation presets of ``sphstudy run`` (the simulation's own table wins once it exists).
-FALLBACK_PRESETS = ("smoke", "demo", "quick", "paper")
+FALLBACK_PRESETS = ("smoke", "demo", "study", "quick", "paper")
 
 #: What ``--target`` may ask for -> the workflow's target rule, and whether the HTML report follows.
 TARGETS = {

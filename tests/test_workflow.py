@@ -97,7 +97,7 @@ def test_dry_run_has_one_simulation_per_table2_case_and_the_aggregates(tmp_path)
 
 
 @pytest.mark.parametrize("argv, key, allowed", [
-    (["--config", "preset=bogus"], "'preset'", "smoke, demo, quick, paper"),
+    (["--config", "preset=bogus"], "'preset'", "smoke, demo, study, quick, paper"),
     (["--config", "cases=PL4,NOPE"], "'cases'", "PG6, PG8, PL4"),
     (["--config", "dx_m=-1e-4"], "'dx_m'", "a number > 0"),
     (["--configfile", "negative_n.yaml"], "'accuracy.sweeps.default.couette.n'", "whole numbers >= 4"),
@@ -112,7 +112,7 @@ def test_bad_config_fails_before_any_job(tmp_path, argv, key, allowed):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--preset", "bogus"], "--preset: unknown preset 'bogus'; allowed: smoke, demo, quick, paper"),
+    (["--preset", "bogus"], "--preset: unknown preset 'bogus'; allowed: smoke, demo, study, quick, paper"),
     (["--cases", "PL4,XX"], "--cases: unknown case 'XX'; allowed: all, or any of PG6"),
     (["--cores", "-2"], "--cores: must be a whole number > 0"),
     (["--profile", "no_such_profile"], "--profile: no profile 'no_such_profile'; allowed: a folder, or one of slurm"),

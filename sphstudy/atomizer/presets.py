@@ -2,6 +2,7 @@
 
 smoke   a pipeline check: runs in well under 2 minutes on 2 cores (CI).
 demo    the campaign's default: the 13 cases of Table 2 in about 10 minutes on 2 cores.
+study   13 particles across D_l and 20 ms (50 Hz resolved): about an hour per case on 2 cores.
 quick   20 particles across D_l and 40 ms (a few hundred Hz resolved): hours on a workstation.
 paper   40 particles across D_l and 100 ms: a cluster job (see the README for its cost).
 
@@ -61,6 +62,11 @@ class Preset:
 PRESETS = {p.name: p for p in (
     Preset("smoke", dx=0.4e-3, t_end=0.2e-3, sample_rate=100e3, frame_rate=20e3, checkpoint_interval=60.0),
     Preset("demo", dx=0.3e-3, t_end=1e-3, sample_rate=50e3, frame_rate=5e3, checkpoint_interval=120.0),
+    # The finest spacing at which one liquid case's 20 ms fit in 90 minutes on 2 cores: PL6 at
+    # 0.15 mm ran 5,287 steps (0.4 ms) at 4.5 M particle-steps/s with its sampling, so 20 ms is
+    # 264,000 steps of about 60,000 particles, about an hour (0.125 mm: about 100 min). Images at
+    # 10 kHz give POD 200 frames in 20 ms (the camera's 1200 Hz would give 24).
+    Preset("study", dx=0.15e-3, t_end=20e-3, sample_rate=20e3, frame_rate=10e3, checkpoint_interval=600.0),
     Preset("quick", dx=0.1e-3, t_end=40e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=900.0,
            threads=8, inflow_turbulence=0.05),
     Preset("paper", dx=0.05e-3, t_end=100e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=1800.0,

@@ -4,7 +4,8 @@
 # with a message naming the key and the allowed values.
 
 # Simulation preset of `sphstudy run`: smoke (CI, minutes), demo (all 13 cases in about an hour on
-# 2 cores), quick (hours per case on a workstation), paper (a cluster).
+# 2 cores), study (about an hour per case on 2 cores), quick (hours per case on a workstation),
+# paper (a cluster).
 preset: demo
 
 # Table 2 cases to run: all, or a list / comma-separated string of names (PG6, PL4, AL2M5, ...).
@@ -23,6 +24,7 @@ t_end_s: null
 resources:
   smoke: {threads: null, mem_mb: 1000, runtime_min: 15}
   demo: {threads: null, mem_mb: 2000, runtime_min: 60}
+  study: {threads: null, mem_mb: 2000, runtime_min: 180}
   quick: {threads: null, mem_mb: 8000, runtime_min: 720}
   paper: {threads: null, mem_mb: 32000, runtime_min: 4320}
 
