@@ -54,3 +54,23 @@ def test_analysis_worked_example(tmp_path, monkeypatch, capsys):
         assert got[key] == pytest.approx(float(shown[key]), rel=1e-5), key
     for key in ("symmetry", "mode"):
         assert got[key] == shown[key].strip()
+
+
+def test_records_the_readme_cites_are_in_the_repository():
+    # A record quoted in the README must reach a fresh clone: committed, not left in an ignored
+    # folder of the session that made it.  Campaign outputs (results/demo, results/smoke) and
+    # patterns (<case>, *, {a,b}) are made by the reader's own run, not shipped.
+    import subprocess
+
+    cited = set(re.findall(r"results/[A-Za-z0-9_./<>*{},-]+", README))
+    concrete = {path.rstrip("/.") for path in cited
+                if not path.startswith(("results/demo/", "results/smoke/")) and path.rstrip("/") != "results"}
+    concrete = {path for path in concrete if not re.search(r"[<*{]", path)}
+    try:
+        tracked = subprocess.run(["git", "ls-files", "results"], cwd=ROOT, capture_output=True, text=True,
+                                 check=True).stdout.split()
+    except (OSError, subprocess.CalledProcessError):
+        pytest.skip("not a git checkout: nothing to say about what is committed")
+    missing = [path for path in sorted(concrete)
+               if path not in tracked and not any(name.startswith(path + "/") for name in tracked)]
+    assert not missing, f"the README cites records that are not committed: {missing}"
