@@ -50,7 +50,7 @@ def _cmd_validate(args) -> int:
         print(f"sphstudy validate: error: unknown case {args.name!r}; allowed: {', '.join(VALIDATION_CASES)}",
               file=sys.stderr)
         return 2
-    overrides = {k: getattr(args, k) for k in ("kernel", "viscosity", "shifting", "viscosity_mean")
+    overrides = {k: getattr(args, k) for k in ("kernel", "viscosity", "shifting", "riemann_dissipation", "riemann_switch", "viscosity_mean")
                  if getattr(args, k) is not None}
     options = {}
     if overrides:
@@ -321,6 +321,10 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--kernel", choices=KERNELS)
     v.add_argument("--viscosity", choices=VISCOSITIES, help="viscous operator (default: the paper's Eq. 7)")
     v.add_argument("--shifting", type=float, help="particle shifting coefficient A (0: off)")
+    v.add_argument("--riemann", type=float, dest="riemann_dissipation", metavar="ETA",
+                   help="Riemann pair-pressure dissipation, the limiter's slope eta (0: off; Zhang et al. 3)")
+    v.add_argument("--no-riemann-switch", dest="riemann_switch", action="store_const", const=False,
+                   help="apply the Riemann dissipation without Balsara's shear switch")
     v.add_argument("--viscosity-mean", dest="viscosity_mean", choices=VISCOSITY_MEANS,
                    help="inter-particle viscosity of two phases (default: the case's)")
     v.add_argument("--p-back", type=float, dest="p_back", help="background pressure [Pa]")

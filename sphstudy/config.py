@@ -127,6 +127,13 @@ class Numerics:
     # Particle shifting coefficient A (beyond the paper; 0 = off and compiled out):
     # dr = -A h_s |u|max dt sum_b V_b grad W_ab after each step.
     shifting: float = 0.0
+    # Acoustic dissipation (beyond the paper; 0 = off and compiled out): the slope eta of the
+    # limiter of Zhang, Hu & Adams 2017's low-dissipation Riemann pair pressure between fluid
+    # particles of one phase, beta = min(eta max(dU, 0), c) (they use 3).
+    riemann_dissipation: float = 0.0
+    # Scale it with Balsara's switch |div u| / (|div u| + |curl u|) (1995), which spares shear
+    # layers: without it the mixing layer's growth rate fell 17 % at 5 particles across delta.
+    riemann_switch: bool = True
     reorder_interval: int = 16  # least steps between reorderings by cell (0: never)
     neighbor_skin: float = 0.3  # Verlet skin of the neighbour lists [dx]
     max_speed: float = 0.0  # blow-up threshold [m/s]; 0: 10 x the largest speed of sound
@@ -152,6 +159,7 @@ class Numerics:
         for name in ("cfl_acoustic", "cfl_viscous", "cfl_force", "cfl_capillary"):
             _check_range("Numerics", name, getattr(self, name), 0.0, 10.0, lo_open=True)
         _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
+        _check_range("Numerics", "riemann_dissipation", self.riemann_dissipation, 0.0, 100.0)
         _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
         _check_int("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)
         _check_range("Numerics", "max_speed", self.max_speed, 0.0, None, unit="m/s")

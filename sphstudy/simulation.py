@@ -29,6 +29,8 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.dt_factors = f
     p.reorder_interval = num.reorder_interval
     p.shifting = num.shifting
+    p.riemann_dissipation = num.riemann_dissipation
+    p.riemann_switch = num.riemann_switch
     p.neighbor_skin = num.neighbor_skin
     p.max_speed = num.max_speed
     p.p_back = float(scene.p_back)
@@ -129,7 +131,10 @@ class Simulation:
         self._solver.initialize()
 
     # --- checkpoints ----------------------------------------------------------------------
-    _STATE_FIELDS = ("pos", "vel", "acc", "wall_vel", "rho", "p", "mass", "vol", "phase", "kind", "id", "group")
+    _STATE_FIELDS = ("pos", "vel", "acc", "wall_vel", "rho", "p", "mass", "vol", "phase", "kind", "id", "group",
+                     "shear_switch")
+    #: Fields added after checkpoints had been written, with the value such a checkpoint stands for.
+    _ADDED_FIELDS = {"shear_switch": 0.0}
 
     def state(self) -> dict:
         """Everything needed to continue this run bit for bit (copies of the particle fields,
@@ -152,7 +157,7 @@ class Simulation:
                         np.ones(n), np.ascontiguousarray(state["phase"], dtype=np.int32),
                         np.ascontiguousarray(state["kind"], dtype=np.int32), np.ascontiguousarray(state["wall_vel"]))
         for name in self._STATE_FIELDS:
-            getattr(s, name)[:] = state[name]
+            getattr(s, name)[:] = state[name] if name in state else self._ADDED_FIELDS[name]
         s.restore(float(state["time"]), int(state["steps"]), int(state["list_builds"]),
                   int(state["last_reorder_step"]), float(state["travel_since_build"]),
                   np.ascontiguousarray(state["positions_at_build"], dtype=np.float64),

@@ -532,7 +532,7 @@ def test_cli_json_and_plots(probe_file, tmp_path, capsys):
     assert abs(result["pod_wavelength_m"] - UC_TRUE_M_S / F_TRUE_HZ) <= result["pod_wavelength_uncertainty_m"]
     assert result["profiles"]["u_mean_m_s"] == pytest.approx([15.0] * 5, abs=0.05)
     written = sorted(p.name for p in plots.iterdir())
-    assert written == ["pod_modes.png", "profiles.png", "spectrum.png"]
+    assert written == ["frames.png", "pod_modes.png", "profiles.png", "spectrum.png"]
     for name in written:
         assert (plots / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

@@ -3,6 +3,7 @@ ramp and the named schemes."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -93,7 +94,9 @@ def test_quiet_scheme_starts_at_rest_and_paper_scheme_at_full_speed():
     gas_q, gas_p = quiet.scene.phases[0], paper.scene.phases[0]
     assert gas_q.mu - gas_p.mu == pytest.approx(gas_p.rho0 * 0.01 * gas_p.c * dx / 8, rel=1e-12)
     assert quiet.scene.phases[1] == paper.scene.phases[1]
-    assert quiet.scene.numerics == paper.scene.numerics
+    # The numerics differ only by the Riemann dissipation, which the paper does not have.
+    assert quiet.scene.numerics == dataclasses.replace(paper.scene.numerics, riemann_dissipation=3.0)
+    assert paper.scene.numerics.riemann_dissipation == 0
     # The background pressure: the paper scheme's rho_g U_g^2 (PG6-PL6: 1.2 x 81.9^2 = 8.05 kPa),
     # the quiet one's five times it.
     assert paper.scene.p_back == pytest.approx(gas_p.rho0 * 81.9**2, rel=1e-3)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -197,6 +198,14 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   const Real eta = params_.eta_over_h * kernel.h;
   fp.eta2 = eta * eta;
   fp.g = params_.body_force;
+  fp.riemann_eta = params_.riemann_dissipation;
+  if (fp.riemann_eta > 0 && params_.riemann_switch) {
+    // This step's factors go to a scratch array: the pass still reads the last step's.
+    riemann_switch_.assign(static_cast<std::size_t>(ps_.size()), 0.0);
+    fp.riemann_switch = ps_.shear_switch.data();
+    fp.switch_out = riemann_switch_.data();
+    fp.switch_floor = 1e-4 / kernel.h;
+  }
   const bool multiphase = phases_.size() > 1;
   const Domain& dom = params_.domain;
   if (params_.shifting > 0) grad_c_.resize(3 * ps_.pos.size());
@@ -211,21 +220,26 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
     }
     fp.cylindrical = &cyl;
   }
-  // Shifting and the cylindrical viscosity both need the velocity-gradient sums.
-  const bool grads = gc || params_.cylindrical_viscosity;
-  // The four pre-built passes: {one phase, several phases} x {without, with gradient sums}.
-  if (!multiphase && !grads)
-    pressure_viscous_forces<Kernel, Viscosity, false, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
-                                                            active_);
-  else if (!multiphase)
-    pressure_viscous_forces<Kernel, Viscosity, false, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
-                                                            active_);
-  else if (!grads)
-    pressure_viscous_forces<Kernel, Viscosity, true, false>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
-                                                            active_);
-  else
-    pressure_viscous_forces<Kernel, Viscosity, true, true>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_, gc,
-                                                            active_);
+  // Shifting, the cylindrical viscosity and Balsara's switch need the velocity-gradient sums.
+  const bool grads = gc || params_.cylindrical_viscosity || fp.switch_out;
+  // The pre-built passes: {one phase, several phases} x {without, with gradient sums} x
+  // {without, with the Riemann dissipation}; a scene runs only the terms it uses.
+  const auto pass = [&](auto multi, auto with_grads, auto dissipative) {
+    pressure_viscous_forces<Kernel, Viscosity, decltype(multi)::value, decltype(with_grads)::value,
+                            decltype(dissipative)::value>(ps_, nl_, dom, kernel, viscosity, phases_, fp, ghost_vel_,
+                                                          gc, active_);
+  };
+  const auto with_gradients = [&](auto multi, auto dissipative) {
+    if (grads) pass(multi, std::true_type{}, dissipative);
+    else pass(multi, std::false_type{}, dissipative);
+  };
+  const auto with_phases = [&](auto dissipative) {
+    if (multiphase) with_gradients(std::true_type{}, dissipative);
+    else with_gradients(std::false_type{}, dissipative);
+  };
+  if (fp.riemann_eta > 0) with_phases(std::true_type{});
+  else with_phases(std::false_type{});
+  if (fp.switch_out) std::copy(riemann_switch_.begin(), riemann_switch_.end(), ps_.shear_switch.begin());
 }
 
 void Solver::apply_shifting(Real dt) {

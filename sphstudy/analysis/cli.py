@@ -18,7 +18,7 @@ TABLE_KEYS = (
     "mode", "mode_symmetric_share", "mode_antisymmetric_share", "wave_speed_m_s",
     "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz",
     "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
-    "n_probes", "n_samples", "sampling_rate_hz", "record_length_s",
+    "core_length_median_m", "core_length_median_D_l", "n_probes", "n_samples", "sampling_rate_hz", "record_length_s",
 )  # fmt: skip
 
 
@@ -82,7 +82,8 @@ def main(argv: list[str] | None = None) -> int:
         elif args.plots:  # of what was analysed: the record after the start-up
             reference = tuple(result["reference_probes"])
             analysed = discard_start_up(dataset, result["start_up_s"])
-            written = write_plots(analysed, args.plots, reference_probes=reference, **spectral)
+            written = write_plots(analysed, args.plots, reference_probes=reference,
+                                  liquid_diameter_m=args.liquid_diameter, **spectral)
             result["plots"] = [str(path) for path in written]
     except (OSError, ValueError) as exc:  # bad input: ProbeSchemaError is a ValueError
         print(f"{PROG}: error: {exc}", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""PNG plots of spectra, velocity profiles and POD modes.
+"""PNG plots of spectra, velocity profiles, POD modes and liquid-presence frames.
 
 Figures are drawn with ``matplotlib.figure.Figure`` and saved through the Agg
 renderer directly, without pyplot: no window opens, no global backend is
@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+
+from .core_length import DEFAULT_THRESHOLD, LIQUID_DIAMETER_M, camera_image, liquid_core_length, pixel_centres
 
 
 def _figure(**kwargs):
@@ -78,6 +80,70 @@ def plot_pod(pod: xr.Dataset, path: str | Path, n_shown: int = 4) -> Path:
     return Path(path)
 
 
+def plot_frame_strip(
+    dataset: xr.Dataset | xr.DataArray,
+    path: str | Path,
+    n_frames: int = 8,
+    *,
+    threshold: float = DEFAULT_THRESHOLD,
+    liquid_diameter_m: float = LIQUID_DIAMETER_M,
+) -> Path:
+    """``n_frames`` evenly spaced liquid-presence frames, one above the other (the paper's Fig. 7).
+
+    Grey scale from gas (white) to liquid (black), x downstream and y across, both in mm at
+    equal scale, the frame time in ms above each panel and the liquid-core length of each
+    frame (:func:`~sphstudy.analysis.core_length.liquid_core_length` with ``threshold`` and
+    ``liquid_diameter_m``) as a vertical line.  Fewer frames are drawn if fewer exist.
+    """
+    if isinstance(n_frames, bool) or not isinstance(n_frames, (int, np.integer)) or n_frames < 1:
+        raise ValueError(f"n_frames must be a whole number >= 1, got {n_frames!r}")
+    image = camera_image(dataset)
+    if image.sizes["frame"] == 0:
+        raise ValueError("no frame to draw: the image record is empty")
+    shown = np.unique(np.linspace(0, image.sizes["frame"] - 1, min(n_frames, image.sizes["frame"])).round().astype(int))
+    image = image.isel(frame=shown)
+    core_mm = liquid_core_length(image, threshold, liquid_diameter_m=liquid_diameter_m)["core_length"].values * 1e3
+    x_m, y_m, _ = pixel_centres(image)
+    half_x, half_y = image.attrs["pixel_size_x_m"] / 2, image.attrs["pixel_size_y_m"] / 2
+    # imshow's extent is the outer pixel edges; with origin "lower" row 0 is drawn at y[0].
+    step_y = np.sign(y_m[-1] - y_m[0]) if y_m.size > 1 else 1.0
+    extent = 1e3 * np.array([x_m[0] - half_x, x_m[-1] + half_x, y_m[0] - step_y * half_y, y_m[-1] + step_y * half_y])
+    width_mm, height_mm = abs(extent[1] - extent[0]), abs(extent[3] - extent[2])
+    # Panels placed in inches, not by a layout engine: constrained layout misplaces a column of
+    # equal-aspect panels sharing one colour bar and clips their labels.
+    left, right, top, title, gap = 0.75, 0.25, 0.1, 0.3, 0.1  # inches
+    x_axis, bar, bar_labels, bottom = 0.55, 0.15, 0.5, 0.1
+    panel_width_in = 6.0
+    panel_height_in = panel_width_in * height_mm / width_mm
+    width_in = left + panel_width_in + right
+    strip_in = shown.size * (title + panel_height_in) + (shown.size - 1) * gap
+    height_in = top + strip_in + x_axis + bar + bar_labels + bottom
+    fig = _figure(figsize=(width_in, height_in))
+
+    def place(bottom_in, height):
+        return [left / width_in, bottom_in / height_in, panel_width_in / width_in, height / height_in]
+
+    axes = []
+    for k in range(shown.size):
+        bottom_in = height_in - top - (k + 1) * (title + panel_height_in) - k * gap
+        axes.append(fig.add_axes(place(bottom_in, panel_height_in), sharex=axes[0] if axes else None))
+    times = image["frame_time"].values if "frame_time" in image.coords else None
+    for k, ax in enumerate(axes):
+        drawn = ax.imshow(image.isel(frame=k).transpose("row", "col").values, cmap="Greys", vmin=0, vmax=1,
+                          origin="lower", extent=extent, aspect="equal", interpolation="nearest")
+        ax.axvline(core_mm[k], color="tab:red", linewidth=1.2, label="core length")
+        ax.set_title(f"t = {times[k] * 1e3:.3f} ms" if times is not None else f"frame {shown[k]}", fontsize=9)
+        ax.set_ylabel("y (mm)")
+    axes[0].legend(loc="upper right", fontsize=8)
+    for ax in axes[:-1]:
+        ax.tick_params(labelbottom=False)
+    axes[-1].set_xlabel("x (mm)")
+    colour_axes = fig.add_axes(place(bottom + bar_labels, bar))
+    fig.colorbar(drawn, cax=colour_axes, orientation="horizontal", label="liquid volume fraction")
+    fig.savefig(path, dpi=100)
+    return Path(path)
+
+
 def write_plots(
     dataset: xr.Dataset,
     directory: str | Path,
@@ -86,11 +152,13 @@ def write_plots(
     nperseg: int | None = None,
     f_min_hz: float | None = None,
     f_max_hz: float | None = None,
+    liquid_diameter_m: float = LIQUID_DIAMETER_M,
 ) -> list[Path]:
     """Write every plot the (validated) Dataset allows into ``directory``; return the paths.
 
     ``spectrum.png`` (cross-spectrum of ``reference_probes``), ``profiles.png``
-    (with u/v), ``pod_modes.png`` (with images).
+    (with u/v), ``pod_modes.png`` and ``frames.png`` (with images; the liquid core is
+    measured with ``liquid_diameter_m`` as D_l, see :func:`plot_frame_strip`).
     """
     from .pod import snapshot_pod
     from .profiles import velocity_profiles
@@ -108,4 +176,5 @@ def write_plots(
     if "image" in dataset:
         pod = snapshot_pod(dataset, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
         written.append(plot_pod(pod, directory / "pod_modes.png"))
+        written.append(plot_frame_strip(dataset, directory / "frames.png", liquid_diameter_m=liquid_diameter_m))
     return written

@@ -8,6 +8,7 @@ from os import PathLike
 import numpy as np
 import xarray as xr
 
+from .core_length import liquid_core_length
 from .modes import MIN_SHARE, jet_mode
 from .pairing import line_stations, top_bottom_pairs
 from .pod import snapshot_pod
@@ -30,6 +31,9 @@ from .symmetry import (
     pair_symmetry,
 )
 from .waves import wave_speed
+
+#: Keys of the liquid-core length in the result of :func:`analyze`.
+CORE_LENGTH_KEYS = ("core_length_median_m", "core_length_p10_m", "core_length_p90_m", "core_length_median_D_l")
 
 
 def analyze(
@@ -67,10 +71,13 @@ def analyze(
     ``mode_probe_x_m``, ``wave_speed_m_s``, ``wave_speed_uncertainty_m_s``,
     ``wavelength_m``, ``wavelength_uncertainty_m``, ``wave_station_x_m``,
     ``pod_f_hz``, ``pod_f_resolution_hz``, ``pod_wavelength_m``,
-    ``pod_wavelength_uncertainty_m``, ``pod_energy_fraction``, ``profiles``,
-    ``peak_resolved``, ``undetermined_reason``, the record description ``n_probes``,
-    ``n_samples``, ``sampling_rate_hz``, ``record_length_s`` (the whole record) and
-    ``start_up_s``, ``analysed_length_s`` (what is left of it).
+    ``pod_wavelength_uncertainty_m``, ``pod_energy_fraction``, the liquid-core length
+    over the frames (:func:`~sphstudy.analysis.core_length.liquid_core_length`, with
+    ``liquid_diameter_m`` as D_l) ``core_length_median_m``, ``core_length_p10_m``,
+    ``core_length_p90_m``, ``core_length_median_D_l``, ``profiles``, ``peak_resolved``,
+    ``undetermined_reason``, the record description ``n_probes``, ``n_samples``,
+    ``sampling_rate_hz``, ``record_length_s`` (the whole record) and ``start_up_s``,
+    ``analysed_length_s`` (what is left of it).
     """
     if not (math.isfinite(min_periods) and min_periods > 0):
         raise ValueError(f"min_periods must be a finite number > 0, got {min_periods!r}")
@@ -186,6 +193,16 @@ def analyze(
             pod_energy_fraction=[float(v) for v in pod["energy_fraction"].values[:4]],
         )
 
+    result.update(dict.fromkeys(CORE_LENGTH_KEYS))
+    if "image" in dataset:
+        core = liquid_core_length(dataset, liquid_diameter_m=liquid_diameter_m)
+        result.update(
+            core_length_median_m=core.attrs["median_m"],
+            core_length_p10_m=core.attrs["p10_m"],
+            core_length_p90_m=core.attrs["p90_m"],
+            core_length_median_D_l=core.attrs["median_D_l"],
+        )
+
     result["profiles"] = None
     if "u" in dataset:
         profiles = velocity_profiles(dataset)
@@ -198,13 +215,13 @@ def analyze(
 
 
 def _nothing_resolved(result: dict, notes: list[str], reason: str | None) -> dict:
-    """``result`` with every spectral, wave, POD and profile quantity None (too little record)."""
+    """``result`` with every spectral, wave, POD, core-length and profile quantity None (too little record)."""
     verdict = "undetermined" if reason is not None else None
     keys = ("f_peak_hz", "f_resolution_hz", "phase_rad", "phase_uncertainty_rad", "coherence", "reference_probes",
             "mode_symmetric_share", "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s",
             "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "wave_station_x_m",
             "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
-            "pod_energy_fraction", "profiles")
+            "pod_energy_fraction", *CORE_LENGTH_KEYS, "profiles")
     return {**result, **dict.fromkeys(keys), "symmetry": verdict, "mode": verdict, "peak_resolved": False,
             "undetermined_reason": reason, "notes": notes}
 

@@ -51,6 +51,13 @@ class CheckpointError(Exception):
     """A checkpoint that cannot be read whole (truncated, corrupt, or not a checkpoint)."""
 
 
+#: Numerics options added after long runs had started, with their default: left out of the
+#: fingerprint at that value, so that a checkpoint written before the option existed still
+#: resumes (riemann_dissipation = 0 is the former physics, and the switch then does nothing),
+#: and counted once set.
+OPTIONS_ADDED_OFF = {"riemann_dissipation": 0.0, "riemann_switch": True}
+
+
 def _atomic_write(path: Path, write) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
     write(tmp)
@@ -118,9 +125,13 @@ class AtomizerRun:
 
     # --- identity of a run, to refuse a checkpoint of another one -------------------------
     def fingerprint(self) -> str:
+        def without_added_off(numerics) -> dict:
+            fields = dataclasses.asdict(numerics)
+            return {k: v for k, v in fields.items() if not (k in OPTIONS_ADDED_OFF and v == OPTIONS_ADDED_OFF[k])}
+
+        scheme = {**dataclasses.asdict(self.built.scheme), "numerics": without_added_off(self.built.scheme.numerics)}
         params = {"case": self.case, "preset": dataclasses.asdict(self.preset), "version": __version__,
-                  "numerics": dataclasses.asdict(self.built.scene.numerics),
-                  "scheme": dataclasses.asdict(self.built.scheme)}
+                  "numerics": without_added_off(self.built.scene.numerics), "scheme": scheme}
         params["preset"].pop("threads")
         params["preset"].pop("checkpoint_interval")
         return hashlib.sha256(json.dumps(params, sort_keys=True).encode()).hexdigest()[:16]

@@ -6,9 +6,11 @@ constant-pressure outlet at p_back, inflows at full speed from t = 0, no dissipa
 regularisation beyond Eq. 7); ``quiet`` replaces them with a non-reflecting, bidirectional
 outlet, an inflow ramp over several acoustic crossings of the cavity (so that the start-up
 pulse, about rho c U / 2 for an impulsive start, neither arises at full strength nor stays
-trapped in the cavity), Monaghan's artificial viscosity in the gas and a background pressure
-five times the paper-scheme's. ``quiet_shifting`` is ``quiet`` with particle shifting (A = 2) in
-the open gas away from the duct exits, the outlet and the liquid interface.
+trapped in the cavity), Monaghan's artificial viscosity in the gas, a background pressure
+five times the paper-scheme's and the low-dissipation Riemann pair pressure between particles of
+one phase. ``quiet_shifting`` is ``quiet`` with particle shifting (A = 2) in the open gas away
+from the duct exits, the outlet and the liquid interface; ``quiet_no_riemann`` is ``quiet``
+without the Riemann dissipation (the default until issue 12's dissipation was measured).
 ``sphstudy run --scheme NAME``.
 """
 
@@ -84,11 +86,22 @@ ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
 # liquid cases beside the outlet and at the interface. With them all four demo cases ran to
 # 3 ms, the co-flow RMS 0.4-0.9 points of U_g lower than without shifting: too little to make
 # it the default yet (results/open_flow/shifting/, the README's open-flow section).
+# The Riemann pair-pressure dissipation of Zhang, Hu & Adams 2017 with their limiter's slope 3
+# and Balsara's switch (Numerics.riemann_dissipation, riemann_switch) is what quietened the gas
+# most: at the demo spacing over 1-3 ms it halved the co-flow RMS on the LDA line (PG6 6.0 ->
+# 3.7 %, AG6 12.5 -> 6.1 %, PL6 7.4 -> 4.9 %, AL2M5 13.1 -> 6.9 %) and lifted every lowest gas
+# pressure, for 1-7 % of the step; the switch keeps the mixing layer's growth rate as without the
+# term (without it: 17 % low at 5 particles across), and a sound wave as long as the cavity
+# loses 0.02-0.08 % more of its amplitude per period (`sound_wave`). ``quiet_no_riemann`` is the
+# former default, which the first study run (PL6, 0.15 mm, 20 ms) used.
+RIEMANN_SLOPE = 3.0
 _QUIET = dict(outlet="characteristic", ramp_crossings=4.0, gas_artificial_viscosity=0.01, p_back_over_dynamic=5.0)
+_QUIET_NUMERICS = dataclasses.replace(ATOMIZER_NUMERICS, riemann_dissipation=RIEMANN_SLOPE)
 SCHEMES = {s.name: s for s in (
     Scheme("paper", ATOMIZER_NUMERICS, outlet="pressure", ramp_crossings=0.0),
-    Scheme("quiet", ATOMIZER_NUMERICS, **_QUIET),
-    Scheme("quiet_shifting", dataclasses.replace(ATOMIZER_NUMERICS, shifting=2.0), **_QUIET),
+    Scheme("quiet", _QUIET_NUMERICS, **_QUIET),
+    Scheme("quiet_shifting", dataclasses.replace(_QUIET_NUMERICS, shifting=2.0), **_QUIET),
+    Scheme("quiet_no_riemann", ATOMIZER_NUMERICS, **_QUIET),
 )}
 DEFAULT_SCHEME = "quiet"
 

@@ -24,6 +24,7 @@ VALIDATION_CASES = {
     "outlet_reflection": ("outlet_reflection", 10, "particles across the pulse width"),
     "open_channel": ("open_channel", 20, "particles across the channel height"),
     "mixing_layer": ("mixing_layer", 10, "particles across the layer's thickness delta"),
+    "sound_wave": ("sound_wave", 40, "particles per wavelength"),
 }
 
 

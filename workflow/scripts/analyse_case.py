@@ -21,6 +21,7 @@ SPECTRAL_KEYS = (
     "f_peak_hz", "f_resolution_hz", "phase_rad", "coherence", "symmetry", "mode", "mode_symmetric_share",
     "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s", "wave_speed_uncertainty_m_s",
     "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m",
+    "core_length_median_m", "core_length_p10_m", "core_length_p90_m", "core_length_median_D_l",
 )
 RUN_ATTRIBUTES = ("dx_m", "t_end_s", "wall_time_s", "steps", "n_particles")
 

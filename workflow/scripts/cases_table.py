@@ -8,7 +8,7 @@ from pathlib import Path
 from sphstudy.report_tables import write_html_table
 
 COLUMNS = ("case", "nozzle", "liquid", "mdot_gas_kg_h", "U_gas_m_s", "mode_this_run", "f_peak_hz",
-           "f_resolution_hz", "wave_speed_m_s", "wavelength_m", "u_mean_max_m_s", "u_rms_max_m_s",
+           "f_resolution_hz", "wave_speed_m_s", "wavelength_m", "pod_f_hz", "core_length_median_D_l", "u_mean_max_m_s", "u_rms_max_m_s",
            "record_length_s", "wall_time_s", "steps", "n_particles", "notes")
 
 
@@ -26,6 +26,8 @@ def case_row(summary: dict) -> dict:
         "f_resolution_hz": summary["f_resolution_hz"],
         "wave_speed_m_s": summary["wave_speed_m_s"],
         "wavelength_m": summary["wavelength_m"],
+        "pod_f_hz": summary["pod_f_hz"],
+        "core_length_median_D_l": summary.get("core_length_median_D_l"),
         "u_mean_max_m_s": stats.get("u_mean_max_m_s"),
         "u_rms_max_m_s": stats.get("u_rms_max_m_s"),
         "record_length_s": summary["record_length_s"],

@@ -12,6 +12,7 @@
 #include "particles.hpp"
 #include "simd.hpp"
 #include "terms/cylindrical_viscosity.hpp"
+#include "terms/riemann_dissipation.hpp"
 #include "terms/pressure_gradient.hpp"
 #include "terms/viscosity_macia2011.hpp"
 #include "terms/viscosity_morris1997.hpp"
@@ -222,6 +223,18 @@ struct ForceParams {
   bool harmonic_viscosity = false;          // inter-particle viscosity: harmonic or the paper's
   Real eta2 = 0.0;   // eta^2 of the viscous term
   Vec2 g{0.0, 0.0};  // body force per unit mass
+  // Slope eta of the Riemann dissipation's limiter (terms/riemann_dissipation.hpp), applied to
+  // pairs of fluid particles of one phase; read only by the passes built with Dissipative.
+  Real riemann_eta = 0.0;
+  // Balsara's switch (1995, J. Comput. Phys. 121:357) for that dissipation, per particle:
+  // f = |div u| / (|div u| + |curl u| + floor c), near 1 where the flow is compressed, near 0 in
+  // a shear layer, about 1/2 in particle noise; the pair takes the mean of its two. Read from
+  // riemann_switch (the last evaluation's, a particle field: null means 1) and written to
+  // switch_out from this pass's velocity-gradient sums (Gradients), so that it costs no pass of
+  // its own; floor = 1e-4 / h_s, Balsara's guard against 0 / 0 in a flow at rest.
+  const Real* riemann_switch = nullptr;
+  Real* switch_out = nullptr;
+  Real switch_floor = 0.0;
   // The cylindrical viscosity of a 2D slice (Eqs. 11-12), fused into this pass; null: off.
   const terms::CylindricalViscosity* cylindrical = nullptr;
 };
@@ -243,7 +256,7 @@ namespace lanes {
 
 // pressure_viscous_forces below, for the fluid particles, W at a time. Each lane visits its
 // particle's active entries (ActivePairs) in list order: the lowest bit left in its mask word.
-template <class Kernel, class Viscosity, bool MultiPhase, bool Gradients>
+template <class Kernel, class Viscosity, bool MultiPhase, bool Gradients, bool Dissipative>
 void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                              const Viscosity& viscosity, const std::vector<Phase>& phases, const ForceParams& fp,
                              const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c,
@@ -258,9 +271,12 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
   const std::int32_t stride = nl.stride();
   const std::uint64_t* bits = active.data();
   const int words = active.words();
-  std::vector<Real> mu_of_phase(phases.size());
-  for (std::size_t i = 0; i < phases.size(); ++i) mu_of_phase[i] = phases[i].mu;
-  const Real* mu = mu_of_phase.data();
+  std::vector<Real> mu_of_phase(phases.size()), c_of_phase(phases.size());
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    mu_of_phase[i] = phases[i].mu;
+    c_of_phase[i] = phases[i].c;
+  }
+  const Real *mu = mu_of_phase.data(), *sound = c_of_phase.data();
   constexpr auto wall = static_cast<std::int32_t>(Kind::Wall);
   constexpr auto slip_wall = static_cast<std::int32_t>(Kind::SlipWall);
   constexpr auto fluid = static_cast<std::int32_t>(Kind::Fluid);
@@ -282,6 +298,12 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       const D pa = gather(prs, a), rhoa = gather(rho, a);
       const I pha = gather(phase, a);
       const D mua = gather(mu, pha);
+      [[maybe_unused]] D ca(0.0), eta_r(0.0), sw_a(1.0);
+      if constexpr (Dissipative) {
+        ca = gather(sound, pha);
+        eta_r = D(fp.riemann_eta);
+        if (fp.riemann_switch) sw_a = gather(fp.riemann_switch, a);
+      }
       D fx(0.0), fy(0.0), gcx(0.0), gcy(0.0), gxx(0.0), gxy(0.0), gyx(0.0), gyy(0.0), norm_y(0.0);
       [[maybe_unused]] M beside_boundary = none();
       const I row = a * iset1(stride), bit_row = a * iset1(words);
@@ -322,10 +344,28 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
               if (any(cross)) pb = select(cross, D(2.0) * (rhob * pa + rhoa * pb) / (rhoa + rhob) - pa, pb);
             }
           }
-          terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
           // A fluid neighbour brings its velocity, a wall or buffer particle its ghost velocity.
           const M boundary = andnot(kb == iset1(fluid), valid);
           D ubx = gather(vel, b2), uby = gather(vel + 1, b2);
+          if constexpr (Dissipative) {
+            // Before the ghost velocities replace the buffers' and walls': only fluid pairs of
+            // one phase take part (see the scalar loop).
+            M pair = andnot(boundary, valid);
+            if constexpr (MultiPhase) pair = andnot(phb != pha, pair);
+            else rhob = gather(rho, b);
+#if SPHCORE_MERGED_DIVIDES
+            const D inv_r = inv * den;  // 1 / r from the divide already made (1 where r = 0)
+#else
+            const D r2 = dx * dx + dy * dy;
+            const D inv_r = D(1.0) / sqrt(select(r2 > D(0.0), r2, D(1.0)));
+#endif
+            const D closing = zero_unless(pair, -((uxa - ubx) * dx + (uya - uby) * dy) * inv_r);
+            const D slope = eta_r * max(closing, D(0.0));
+            D beta = select(slope < ca, slope, ca);
+            if (fp.riemann_switch) beta = beta * D(0.5) * (sw_a + gather(fp.riemann_switch, b));
+            pb = pb + D(2.0) * rhoa * rhob / (rhoa + rhob) * beta * closing;
+          }
+          terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
           if (any(boundary)) {
             ubx = gather_if(boundary, ubx, ghost, b2);
             uby = gather_if(boundary, uby, ghost + 1, b2);
@@ -385,6 +425,12 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
             g[1] = beside ? 0.0 : out[3][j];
             g[2] = out[4][j]; g[3] = out[5][j]; g[4] = out[6][j]; g[5] = out[7][j];
           }
+          if constexpr (Dissipative) {
+            if (fp.switch_out) {
+              const Real div = std::abs(out[4][j] + out[7][j]), curl = std::abs(out[6][j] - out[5][j]);
+              fp.switch_out[i] = div / (div + curl + fp.switch_floor * phases[phase[i]].c);
+            }
+          }
           if (const terms::CylindricalViscosity* cyl = fp.cylindrical) {
             Real dax, day;
             const Real yi = pos[2 * i + 1];
@@ -405,13 +451,13 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
 // Fused pressure + viscous force (Eqs. 6-7) and body force: acc_a = (f_p + f_v) / rho_a + g.
 // MultiPhase = false: every fluid particle has the same viscosity, so mu_bar = mu and the
 // density-weighted mean (a division per pair) is compiled out.
-template <class Kernel, class Viscosity, bool MultiPhase, bool Gradients>
+template <class Kernel, class Viscosity, bool MultiPhase, bool Gradients, bool Dissipative>
 void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain& dom, const Kernel& kernel,
                              const Viscosity& viscosity, const std::vector<Phase>& phases, const ForceParams& fp,
                              const std::vector<Real>& ghost_vel, std::vector<Real>* grad_c,
                              const ActivePairs& active) {
 #if SPHCORE_SIMD
-  lanes::pressure_viscous_forces<Kernel, Viscosity, MultiPhase, Gradients>(ps, nl, dom, kernel, viscosity, phases, fp,
+  lanes::pressure_viscous_forces<Kernel, Viscosity, MultiPhase, Gradients, Dissipative>(ps, nl, dom, kernel, viscosity, phases, fp,
                                                                             ghost_vel, grad_c, active);
   return;
 #endif
@@ -459,10 +505,23 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
             pb = 2.0 * (rhob * pa + rhoa * pb) / (rhoa + rhob) - pa;
           }
         }
-        terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
         // A fluid neighbour brings its velocity; a wall or buffer particle its ghost velocity
         // (the wall's mirrored one, the buffer's prescribed one). A pointer select, not a jump.
         const Real* ub = (kb == fluid ? vel : ghost) + 2 * b;
+        if constexpr (Dissipative) {
+          // Fluid pairs of one phase only: a wall's ghost velocity is a mirror, not a state to
+          // be solved against, a buffer's is prescribed, and across an interface the pair
+          // pressure is already Hu & Adams'.
+          if (kb == fluid && phase[b] == phase[a]) {
+            const Real r = std::sqrt(dx * dx + dy * dy);
+            if (r > 0) {
+              const Real closing = -((uxa - ub[0]) * dx + (uya - ub[1]) * dy) / r;
+              const Real sw = fp.riemann_switch ? 0.5 * (fp.riemann_switch[a] + fp.riemann_switch[b]) : 1.0;
+              pb += sw * terms::riemann_pressure_increment(fp.riemann_eta, phases[phase[a]].c, rhoa, rho[b], closing);
+            }
+          }
+        }
+        terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
         if constexpr (Gradients) {
           const Real wx = Vb * dW_r * dx, wy = Vb * dW_r * dy;  // V_b grad_a W_ab
           gcx += wx;
@@ -498,6 +557,12 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
           Real* g = &(*grad_c)[6 * static_cast<std::size_t>(a)];
           if (beside_boundary) gcx = gcy = 0;
           g[0] = gcx; g[1] = gcy; g[2] = gxx; g[3] = gxy; g[4] = gyx; g[5] = gyy;
+        }
+        if constexpr (Dissipative) {
+          if (fp.switch_out) {
+            const Real div = std::abs(gxx + gyy), curl = std::abs(gyx - gxy);
+            fp.switch_out[a] = div / (div + curl + fp.switch_floor * phases[phase[a]].c);
+          }
         }
         if (const terms::CylindricalViscosity* cyl = fp.cylindrical) {
           Real dax, day;

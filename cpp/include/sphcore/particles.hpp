@@ -17,6 +17,10 @@ struct Particles {
   std::vector<Real> pos, vel, acc;
   std::vector<Real> wall_vel;  // prescribed velocity of wall particles (zero for fluid)
   std::vector<Real> rho, p, mass, vol;
+  // Balsara's factor |div u| / (|div u| + |curl u|) of the last force evaluation, which scales
+  // the Riemann dissipation of the next (fluid_passes.hpp); a field so that it follows the
+  // particle through reorderings, inflows and outflows. Zero until the first evaluation.
+  std::vector<Real> shear_switch;
   std::vector<std::int32_t> phase, kind, id;
   // Visibility group (see NeighborList::build): 0 for particles that see everything, k > 0 for
   // those that belong to duct k of a nozzle, so that fluids on the two sides of a wall thinner

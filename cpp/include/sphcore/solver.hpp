@@ -35,6 +35,13 @@ struct SolverParams {
   // scaled by the advection length as in Sun et al. 2017), which keeps the distribution
   // uniform where the flow strains it. 0 switches it off and compiles it out of the pass.
   Real shifting = 0.0;
+  // Acoustic dissipation (beyond the paper; off by default): the slope eta of the limiter of
+  // the low-dissipation Riemann pressure of Zhang, Hu & Adams 2017 between fluid particles of
+  // one phase (terms/riemann_dissipation.hpp; they use 3). 0 compiles it out of the pass.
+  Real riemann_dissipation = 0.0;
+  // Scale it pair by pair with Balsara's switch |div u| / (|div u| + |curl u|), which spares
+  // shear layers (fluid_passes.hpp: ForceParams::riemann_switch).
+  bool riemann_switch = true;
   int reorder_interval = 16;      // least steps between reorderings of the particles by cell
   // Verlet skin [dx]: lists hold neighbours within support + skin and are rebuilt only once
   // particles may have travelled skin / 2, so most steps skip the neighbour search.
@@ -168,6 +175,7 @@ class Solver {
   NeighborList nl_;
   ActivePairs active_;  // entries of nl_ inside the support, set by the density pass
   std::vector<Real> ghost_vel_, grad_c_;
+  std::vector<Real> riemann_switch_;  // Balsara's factors of this step, copied to Particles::shear_switch after the pass
   std::vector<Real> cyl_deferred_;  // cylindrical viscosity of interface particles, added after surface tension
   bool surface_tension_ = false;
   Real sigma_ = 0.0, rho_sigma_ = 0.0;
