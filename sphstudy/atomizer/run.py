@@ -20,6 +20,7 @@ import hashlib
 import json
 import math
 import os
+import resource
 import sys
 import time
 from pathlib import Path
@@ -342,6 +343,8 @@ class AtomizerRun:
         rates = ((inflow[-1] - inflow[0]) / span).tolist() if span > 0 else None
         return {"case": self.case, "preset": self.preset.name, "dx_m": self.built.dx, "t_end_s": sim.time,
                 "wall_s": wall, "steps": sim.steps, "threads": sim.threads,
+                # Of this process (after a --resume: the resumed part's), in MiB.
+                "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                 "particles_start": self.n_particles_start, "particles_end": sim.n_particles,
                 "particle_steps_per_s": sim.steps * 0.5 * (self.n_particles_start + sim.n_particles) / max(wall, 1e-9),
                 "samples": len(times), "frames": len(self.recorder.data["frame_time"]),

@@ -21,13 +21,15 @@ sys.path.insert(0, str(HERE.parents[2] / "workflow" / "scripts"))
 from analyse_case import summarise  # noqa: E402
 
 from sphstudy.analysis import analyze  # noqa: E402
+from sphstudy.atomizer.gas_quality import gas_quality  # noqa: E402
 
 COLUMNS = ("run", "case", "scheme", "riemann_dissipation", "dx_mm", "t_end_ms", "analysed_ms", "mode_table3", "mode_experiment",
            "mode_paper_simulation", "symmetry", "f_peak_hz", "f_resolution_hz", "mode_symmetric_share",
            "one_segment_f_peak_hz", "one_segment_f_resolution_hz", "one_segment_symmetry", "one_segment_mode",
            "wave_speed_m_s", "wavelength_mm",
            "pod_f_hz", "core_length_median_D_l", "core_length_p10_D_l", "core_length_p90_D_l",
-           "particles", "steps", "wall_min", "particle_steps_per_s")
+           "coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak", "particles", "steps", "wall_min",
+           "particle_steps_per_s", "status")
 
 
 def row(folder: Path, summary: dict, scheme: str, riemann: float) -> dict:
@@ -49,16 +51,18 @@ def row(folder: Path, summary: dict, scheme: str, riemann: float) -> dict:
         "wave_speed_m_s": summary["wave_speed_m_s"], "wavelength_mm": mm(summary["wavelength_m"]),
         "pod_f_hz": summary["pod_f_hz"], "core_length_median_D_l": summary["core_length_median_D_l"],
         "core_length_p10_D_l": in_d(summary["core_length_p10_m"]), "core_length_p90_D_l": in_d(summary["core_length_p90_m"]),
+        "coflow_rms_uv_over_Ug": round(summary["gas_quality"]["coflow_rms_uv_over_Ug"], 4),
+        "lda_mean_u_peak_over_slot_peak": round(summary["gas_quality"]["lda_mean_u_peak_over_slot_peak"], 3),
         "particles": summary["run"]["n_particles"], "steps": summary["run"]["steps"],
         "wall_min": None if summary["run"]["wall_time_s"] is None else round(summary["run"]["wall_time_s"] / 60, 1),
-        "particle_steps_per_s": record.get("particle_steps_per_s"),
+        "particle_steps_per_s": record.get("particle_steps_per_s"), "status": "complete",
     }
 
 
 def main() -> int:
     rows = []
     for probes in sorted(HERE.glob("*/*.nc")):
-        if probes.name.endswith("_particles.nc"):
+        if probes.name.endswith(("_particles.nc", ".partial.nc")):
             continue
         folder, case = probes.parent, probes.stem
         summary = summarise(str(probes), str(folder / f"{case}.json"), case)
@@ -74,10 +78,16 @@ def main() -> int:
             start_up = summary["start_up_s"] or 0.0
             samples = int((dataset["time"].values > dataset["time"].values[0] + start_up).sum())
             one = analyze(dataset.load(), liquid_diameter_m=2e-3, nperseg=samples)
+        # The gas's quality over the whole record after 1 ms (sphstudy gas-quality, issue 12's measures).
+        summary["gas_quality"] = gas_quality(folder, case, t_from=1e-3)
         summary["one_segment"] = {k: one[k] for k in ("f_peak_hz", "f_resolution_hz", "phase_rad", "symmetry", "mode",
                                                       "wave_speed_m_s", "wavelength_m")}
         (folder / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
         rows.append(row(folder, summary, scheme, riemann))
+    # A run that blew up leaves its partial probe file and, beside it, the message (blowup.txt,
+    # copied from the run's output): one line saying so.
+    for message in sorted(HERE.glob("*/blowup.txt")):
+        rows.append({**dict.fromkeys(COLUMNS), "run": message.parent.name, "status": message.read_text().strip()})
     with open(HERE / "variants.csv", "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=COLUMNS)
         writer.writeheader()
