@@ -1,4 +1,9 @@
-"""Run CASE at PRESET to T_END with the quiet scheme plus overrides; print gas quality."""
+"""Run CASE at PRESET to T_END with the quiet scheme plus overrides; print gas quality.
+
+    python drive.py CASE PRESET T_END TAG [OPTIONS_JSON [OUT_ROOT]]
+
+OPTIONS_JSON: scheme fields, and Numerics fields prefixed num_ (e.g. {"num_riemann_dissipation": 0.0}).
+"""
 import dataclasses, json, sys, time
 from pathlib import Path
 from sphstudy.atomizer.presets import preset
@@ -11,7 +16,7 @@ sch = scheme("quiet")
 num_opts = {k[4:]: v for k, v in opts.items() if k.startswith("num_")}
 sch_opts = {k: v for k, v in opts.items() if not k.startswith("num_")}
 sch = dataclasses.replace(sch, numerics=dataclasses.replace(sch.numerics, **num_opts), **sch_opts)
-out = Path(f"/work/runs/shift/{case}_{tag}")
+out = Path(sys.argv[6] if len(sys.argv) > 6 else "runs") / f"{case}_{tag}"  # the run folder: OUT_ROOT/CASE_TAG
 p = preset(pre).replace(t_end=t_end, snapshot_rate=4000, threads=1)
 t0 = time.time()
 try:
