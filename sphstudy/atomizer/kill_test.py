@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-#: Run-record entries that measure the wall clock, not the simulation.
-WALL_CLOCK_KEYS = ("wall_s", "particle_steps_per_s")
+#: Run-record entries that measure the machine (wall clock, memory), not the simulation.
+WALL_CLOCK_KEYS = ("wall_s", "particle_steps_per_s", "peak_rss_mib")
 
 
 def run_command(case: str, out: Path, t_end: float, threads: int) -> list[str]:
