@@ -96,7 +96,7 @@ def check_config(config: dict) -> dict:
     """Check the workflow's config and return the checked values (the input is not changed).
 
     Raises ``ValueError`` naming the key, the value and what is allowed.  Returned keys: ``preset``,
-    ``cases`` (list), ``results``, ``dx_m``, ``t_end_s`` (None: the preset's), ``resources``
+    ``cases`` (list), ``results``, ``dx_m``, ``t_end_s`` (None: the preset's), ``spectrum_segments``, ``resources``
     (threads, mem_mb, runtime_min of the chosen preset), ``accuracy_sweep`` (name) and ``accuracy``
     (list of (validation case, kernel, n)), ``accuracy_threads``.
     """
@@ -114,6 +114,8 @@ def check_config(config: dict) -> dict:
     checked["results"] = results.rstrip("/")
     checked["dx_m"] = _positive_number("dx_m", config.get("dx_m"), integer=False, allow_none=True)
     checked["t_end_s"] = _positive_number("t_end_s", config.get("t_end_s"), integer=False, allow_none=True)
+    checked["spectrum_segments"] = _positive_number("spectrum_segments", config.get("spectrum_segments", 1),
+                                                    integer=True)
 
     resources = config.get("resources") or {}
     if preset not in resources:

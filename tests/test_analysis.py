@@ -478,6 +478,34 @@ def test_record_with_too_few_periods_is_undetermined():
     assert analyze(ds, nperseg=137, min_periods=2.5)["mode"] == "flapping"  # the threshold decides
 
 
+def test_one_segment_resolves_what_four_cannot():
+    # A 20 ms study record after its start-up: 18.5 ms of a 300 Hz flapping wave.  A quarter-record
+    # Welch segment gives 216 Hz bins (300 Hz within 2 of them: not resolved); one FFT over the
+    # record, the paper's way, gives 54 Hz bins and 5.5 periods.
+    ds = jet_dataset(n=370, f_hz=300.0)
+    four = analyze(ds, start_up_s=0.0, segments_per_record=4)
+    assert four == analyze(ds, start_up_s=0.0)  # 4 is the default
+    assert four["peak_resolved"] is False and four["mode"] == "undetermined"
+    one = analyze(ds, start_up_s=0.0, segments_per_record=1)
+    assert one["f_resolution_hz"] == pytest.approx(FS_HZ / 370)
+    assert abs(one["f_peak_hz"] - 300.0) <= one["f_resolution_hz"]
+    assert one["mode"] == "flapping" and one["symmetry"] == "sinusoidal"
+    assert one["coherence"] is None  # one segment: a coherence of 1 by construction says nothing
+    # The segment is cut from what the start-up leaves, not from the whole record.
+    late = analyze(ds, start_up_s=370 / 2 / FS_HZ, segments_per_record=1)
+    assert late["f_resolution_hz"] == pytest.approx(FS_HZ / 185)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(segments_per_record=0), "segments_per_record must be a whole number >= 1"),
+    (dict(segments_per_record=1.5), "segments_per_record must be a whole number >= 1"),
+    (dict(segments_per_record=2, nperseg=64), "not both"),
+])
+def test_bad_segments_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        analyze(jet_dataset(n=370), **kwargs)
+
+
 def test_record_long_enough_after_the_start_up_gives_the_mode():
     # 0.41 s of a flapping jet that arrives at 2 ms: the symmetric step of its arrival lies in
     # the discarded start-up (2.19 ms), and the rest holds 180 periods of 437 Hz.

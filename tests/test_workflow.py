@@ -8,6 +8,7 @@ analysis script without touching the repository.  The end-to-end campaign runs t
 import csv
 import importlib.util
 import json
+import os
 import re
 import shlex
 import shutil
@@ -57,6 +58,9 @@ def test_job_command_imports_the_installed_package_from_the_repository_root():
 def job_counts(output: str) -> dict[str, int]:
     """The "Job stats" table of a snakemake dry run, as {rule: count}."""
     counts = {}
+    if "Job stats:" not in output:  # "Nothing to be done"
+        assert "Nothing to be done" in output, output
+        return counts
     table = output.split("Job stats:", 1)[1]
     for line in table.splitlines()[3:]:
         fields = line.split()
@@ -100,6 +104,7 @@ def test_dry_run_has_one_simulation_per_table2_case_and_the_aggregates(tmp_path)
     (["--config", "preset=bogus"], "'preset'", "smoke, demo, study, quick, paper"),
     (["--config", "cases=PL4,NOPE"], "'cases'", "PG6, PG8, PL4"),
     (["--config", "dx_m=-1e-4"], "'dx_m'", "a number > 0"),
+    (["--config", "spectrum_segments=0"], "'spectrum_segments'", "a whole number > 0"),
     (["--configfile", "negative_n.yaml"], "'accuracy.sweeps.default.couette.n'", "whole numbers >= 4"),
 ])
 def test_bad_config_fails_before_any_job(tmp_path, argv, key, allowed):
@@ -241,9 +246,28 @@ def test_smoke_campaign_writes_table3_summaries_and_report(smoke_campaign):
 def test_analysis_change_reruns_only_the_analysis(smoke_campaign):
     root, workflow = smoke_campaign
     script = workflow / "scripts" / "analyse_case.py"
-    script.write_text(script.read_text() + "\n# an edit to the analysis\n")
+    original, stat = script.read_text(), script.stat()
+    script.write_text(original + "\n# an edit to the analysis\n")
+    try:
+        result = campaign("--preset", "smoke", "--cases", ",".join(SMOKE_CASES), "--target", "report", "--dry-run",
+                          cwd=root, workflow=workflow)
+    finally:  # the tests after this one start from an up-to-date campaign: snakemake reads the time too
+        script.write_text(original)
+        os.utime(script, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert result.returncode == 0, result.stderr
+    counts = job_counts(result.stdout + result.stderr)
+    assert "simulate" not in counts, counts
+    assert counts["analyse_case"] == len(SMOKE_CASES)
+
+
+def test_spectrum_segments_change_reruns_only_the_analysis(smoke_campaign):
+    root, workflow = smoke_campaign
+    unchanged = campaign("--preset", "smoke", "--cases", ",".join(SMOKE_CASES), "--target", "report", "--dry-run",
+                         cwd=root, workflow=workflow)
+    assert unchanged.returncode == 0, unchanged.stderr
+    assert "analyse_case" not in job_counts(unchanged.stdout + unchanged.stderr)  # up to date before the change
     result = campaign("--preset", "smoke", "--cases", ",".join(SMOKE_CASES), "--target", "report", "--dry-run",
-                      cwd=root, workflow=workflow)
+                      "--set", "spectrum_segments=4", cwd=root, workflow=workflow)
     assert result.returncode == 0, result.stderr
     counts = job_counts(result.stdout + result.stderr)
     assert "simulate" not in counts, counts
@@ -254,7 +278,11 @@ def test_lost_output_is_resimulated_with_resume(smoke_campaign):
     """What a killed campaign leaves (a case without its probe file) is simulated again, and the
     simulation is asked to resume from its checkpoint."""
     root, workflow = smoke_campaign
-    (root / "results" / "smoke" / "PL4" / "PL4.nc").unlink()
+    # A simulation killed before its end has written neither its probe file nor what is built on it
+    # (snakemake does not rebuild a missing file whose consumers are all present and up to date).
+    run = root / "results" / "smoke"
+    for built in (run / "PL4" / "PL4.nc", run / "PL4" / "summary.json", run / "table3.csv"):
+        built.unlink()
     result = campaign("--preset", "smoke", "--cases", ",".join(SMOKE_CASES), "--target", "table3", "--dry-run",
                       cwd=root, workflow=workflow)
     assert result.returncode == 0, result.stderr
@@ -262,6 +290,7 @@ def test_lost_output_is_resimulated_with_resume(smoke_campaign):
     assert job_counts(output)["simulate"] == 1
     commands = [line for line in output.splitlines() if " run PL4 " in line]
     assert commands and all("--resume" in line for line in commands), output
+
 
 
 def test_accuracy_study_tables_and_plots_a_sweep(tmp_path):

@@ -47,7 +47,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--plots", metavar="DIR", help="write PNG plots (spectrum, profiles, POD modes) in DIR")
     parser.add_argument("--fmin", type=_positive_float, metavar="HZ", help="lowest frequency of interest, Hz")
     parser.add_argument("--fmax", type=_positive_float, metavar="HZ", help="highest frequency of interest, Hz")
-    parser.add_argument("--nperseg", type=int, metavar="N", help="Welch segment, samples (default: record / 4)")
+    segment = parser.add_mutually_exclusive_group()
+    segment.add_argument("--nperseg", type=int, metavar="N", help="Welch segment, samples (default: record / 4)")
+    segment.add_argument(
+        "--segments", type=int, metavar="K", dest="segments_per_record",
+        help="Welch segment = the record after the start-up / K: 1 is the paper's one FFT over it (finest bins, "
+        "no coherence), 4 the default",
+    )  # fmt: skip
     parser.add_argument(
         "--liquid-diameter", type=_positive_float, default=2e-3, metavar="M",
         help="liquid diameter D_l, metres (default 0.002); symmetry and mode use the pair nearest 2 D_l",
@@ -76,12 +82,15 @@ def main(argv: list[str] | None = None) -> int:
     spectral = dict(nperseg=args.nperseg, f_min_hz=args.fmin, f_max_hz=args.fmax)
     try:
         dataset = load_probes(args.file, min_frequency_hz=args.fmin)
-        result = analyze(dataset, liquid_diameter_m=args.liquid_diameter, start_up_s=args.start_up_s, **spectral)
+        result = analyze(dataset, liquid_diameter_m=args.liquid_diameter, start_up_s=args.start_up_s,
+                         segments_per_record=args.segments_per_record, **spectral)
         if args.plots and result["reference_probes"] is None:
             result["notes"].append("plots: none written, no spectrum after the start-up")
         elif args.plots:  # of what was analysed: the record after the start-up
             reference = tuple(result["reference_probes"])
             analysed = discard_start_up(dataset, result["start_up_s"])
+            if args.segments_per_record is not None:
+                spectral["nperseg"] = max(analysed.sizes["time"] // args.segments_per_record, 2)
             written = write_plots(analysed, args.plots, reference_probes=reference,
                                   liquid_diameter_m=args.liquid_diameter, **spectral)
             result["plots"] = [str(path) for path in written]

@@ -49,6 +49,7 @@ def analyze(
     min_share: float = MIN_SHARE,
     start_up_s: float | None = None,
     min_periods: float = MIN_PERIODS,
+    segments_per_record: int | None = None,
 ) -> dict:
     """Run every analysis the data allows and return plain Python values.
 
@@ -64,6 +65,11 @@ def analyze(
     for a ``sphstudy run`` file, nothing otherwise).  ``symmetry`` and ``mode`` are
     ``"undetermined"``, with ``undetermined_reason``, when the rest has no resolved peak or
     holds fewer than ``min_periods`` periods of it (see :mod:`sphstudy.analysis.support`).
+
+    ``segments_per_record`` sets the Welch segment from the record left after the start-up
+    instead of ``nperseg``: 1 is the paper's one FFT over it (resolution 1 / analysed length, no
+    coherence: the phase alone decides the symmetry), 4 the default quarter-record segment
+    (coherence from 7 overlapped averages, 4 times coarser bins).
 
     Keys (units in the names): ``f_peak_hz``, ``f_resolution_hz``, ``phase_rad``,
     ``phase_uncertainty_rad``, ``coherence``, ``reference_probes``, ``symmetry``,
@@ -81,6 +87,11 @@ def analyze(
     """
     if not (math.isfinite(min_periods) and min_periods > 0):
         raise ValueError(f"min_periods must be a finite number > 0, got {min_periods!r}")
+    if segments_per_record is not None:
+        if isinstance(segments_per_record, bool) or not isinstance(segments_per_record, int) or segments_per_record < 1:
+            raise ValueError(f"segments_per_record must be a whole number >= 1, got {segments_per_record!r}")
+        if nperseg is not None:
+            raise ValueError("give nperseg or segments_per_record, not both")
     dataset = load_probes(source, min_frequency_hz=f_min_hz)
     spectral = dict(nperseg=nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
     x_target_m = downstream_diameters * liquid_diameter_m
@@ -105,6 +116,8 @@ def analyze(
                   f"after the start-up of {start_up_s:.4g} s, fewer than {MIN_SAMPLES}")
         notes.append(f"no spectral analysis: {reason}")
         return json_ready(_nothing_resolved(result, notes, reason if pairs else None))
+    if segments_per_record is not None:
+        spectral["nperseg"] = max(dataset.sizes["time"] // segments_per_record, 2)
     try:
         stations = line_stations(dataset)
     except ValueError as exc:

@@ -18,6 +18,13 @@ results: results
 dx_m: null
 t_end_s: null
 
+# Welch segments over each probe record after its start-up, for the peak frequency, the phase and
+# the wave speed: 1 is the paper's way ("interspectra computed via FFT", the error bar the FFT's
+# resolution): bins of 1 / record, no coherence.  4 averages 7 overlapped segments, which gives a
+# coherence but bins 4 times coarser: 217 Hz over the 18.5 ms a 20 ms study run leaves, too coarse
+# for jets of a few hundred Hz.
+spectrum_segments: 1
+
 # Per-preset resources of one simulation job.  threads -> `sphstudy run --threads` and SLURM's
 # --cpus-per-task (null: the preset's own, sphstudy/atomizer/presets.py); mem_mb -> --mem;
 # runtime_min -> --time.  Locally, snakemake caps threads at --cores.

@@ -9,6 +9,9 @@ rule analyse_case:
         code=ANALYSIS_CODE,
     output:
         summary=f"{RUN}/{{case}}/summary.json",
+    params:
+        # A change reruns the analyses (cheap), never the simulations.
+        spectrum_segments=CAMPAIGN["spectrum_segments"],
     resources:
         mem_mb=2000,
         runtime=15,

@@ -85,3 +85,4 @@ def accuracy_outputs():
 # The analysis code is an input of every per-case analysis: editing it reruns the analyses (and
 # what is built from them), never a simulation.
 ANALYSIS_CODE = sorted(str(path) for path in Path(sphstudy.analysis.__file__).parent.glob("*.py"))
+ANALYSIS_CODE.append(str(Path(sphstudy.analysis.__file__).parents[1] / "atomizer" / "gas_quality.py"))

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 from sphstudy.analysis import analyze, load_probes, velocity_profiles
-from sphstudy.analysis.support import MIN_PEAK_BINS
+from sphstudy.analysis.support import MIN_PEAK_BINS, default_start_up_s
+from sphstudy.atomizer.gas_quality import gas_quality
 from sphstudy.cases.table import CASES, NOZZLES
 
 #: The analysis reports "pulsating"/"flapping"/"Puls./Flap."; Table 3 abbreviates.
@@ -50,8 +51,12 @@ def profile_statistics(profiles) -> dict:
     return stats
 
 
-def summarise(probes_path: str, record_path: str, case: str) -> dict:
-    """The summary of one case: Table 2 inputs, analysis results (null where impossible), run cost."""
+def summarise(probes_path: str, record_path: str, case: str, spectrum_segments: int | None = None) -> dict:
+    """The summary of one case: Table 2 inputs, analysis results (null where impossible), run cost.
+
+    ``spectrum_segments``: Welch segments over the record after the start-up (the campaign's
+    config key of that name; None: the analysis's default quarter-record segment).
+    """
     info = CASES[case]
     dataset = load_probes(probes_path)  # schema violations propagate: a broken file is not a result
     run_record = json.loads(Path(record_path).read_text())
@@ -66,11 +71,13 @@ def summarise(probes_path: str, record_path: str, case: str) -> dict:
         "preset": dataset.attrs.get("preset"),
         "n_samples": int(dataset.sizes["time"]),
         "record_length_s": float(dataset["time"].values[-1] - dataset["time"].values[0]),
+        "spectrum_segments": spectrum_segments,
         **{key: None for key in SPECTRAL_KEYS},
         **{key: None for key in SUPPORT_KEYS},
         "mode_table3": None,
         "profiles": None,
         "profile_statistics": None,
+        "gas_quality": None,
         "run": {**{key: _plain(dataset.attrs.get(key)) for key in RUN_ATTRIBUTES}, "record": run_record},
         "notes": [],
     }
@@ -78,7 +85,8 @@ def summarise(probes_path: str, record_path: str, case: str) -> dict:
         summary["notes"].append("gas-only case: no liquid signal, the LDA-line profiles only")
     else:
         try:
-            result = analyze(dataset, liquid_diameter_m=NOZZLES[info.nozzle]["D_l"])
+            result = analyze(dataset, liquid_diameter_m=NOZZLES[info.nozzle]["D_l"],
+                             segments_per_record=spectrum_segments)
         except ValueError as error:  # too short for a spectrum, or probes that never see liquid
             summary["notes"].append(f"no spectral analysis: {error}")
         else:
@@ -101,6 +109,13 @@ def summarise(probes_path: str, record_path: str, case: str) -> dict:
         summary["profile_statistics"] = profile_statistics(profiles)
     else:
         summary["notes"].append("no LDA line in the probe file: no profiles")
+    # The numerical quality of the gas (issue 12's measures: co-flow noise, exit peak, particle
+    # count) over the record the analysis judged: after the start-up it discards.
+    start_up_s = summary["start_up_s"] if summary["start_up_s"] is not None else default_start_up_s(dataset.attrs)
+    try:
+        summary["gas_quality"] = gas_quality(Path(probes_path).parent, Path(probes_path).stem, t_from=start_up_s)
+    except (KeyError, ValueError) as error:  # no LDA line or mass records, or a record inside the start-up
+        summary["notes"].append(f"no gas quality: {error}")
     return summary
 
 
@@ -111,7 +126,8 @@ def _plain(value):
 if "snakemake" in globals():
     # Tracebacks and warnings go to the job's log (left open: the interpreter writes to it last).
     sys.stderr = log = open(snakemake.log[0], "w")
-    summary = summarise(snakemake.input.probes, snakemake.input.record, snakemake.wildcards.case)
+    summary = summarise(snakemake.input.probes, snakemake.input.record, snakemake.wildcards.case,
+                        snakemake.params.spectrum_segments)
     Path(snakemake.output.summary).write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
     print(f"{summary['case']}: mode {summary['mode_table3']}, f_peak {summary['f_peak_hz']} Hz; "
           f"notes: {summary['notes']}", file=log)

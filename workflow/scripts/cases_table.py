@@ -7,13 +7,15 @@ from pathlib import Path
 
 from sphstudy.report_tables import write_html_table
 
-COLUMNS = ("case", "nozzle", "liquid", "mdot_gas_kg_h", "U_gas_m_s", "mode_this_run", "f_peak_hz",
-           "f_resolution_hz", "wave_speed_m_s", "wavelength_m", "pod_f_hz", "core_length_median_D_l", "u_mean_max_m_s", "u_rms_max_m_s",
-           "record_length_s", "wall_time_s", "steps", "n_particles", "notes")
+COLUMNS = ("case", "nozzle", "liquid", "mdot_gas_kg_h", "U_gas_m_s", "mode_this_run", "symmetry",
+           "mode_symmetric_share", "f_peak_hz", "f_resolution_hz", "wave_speed_m_s", "wavelength_m", "pod_f_hz", "core_length_median_D_l", "u_mean_max_m_s", "u_rms_max_m_s",
+           "coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak", "particles_change_in_window",
+           "record_length_s", "analysed_length_s", "wall_time_s", "steps", "n_particles", "notes")
 
 
 def case_row(summary: dict) -> dict:
     stats = summary["profile_statistics"] or {}
+    gas = summary.get("gas_quality") or {}
     run = summary["run"]
     return {
         "case": summary["case"],
@@ -22,6 +24,8 @@ def case_row(summary: dict) -> dict:
         "mdot_gas_kg_h": summary["mdot_gas_kg_h"],
         "U_gas_m_s": summary["U_gas_m_s"],
         "mode_this_run": summary["mode_table3"],
+        "symmetry": summary["symmetry"],
+        "mode_symmetric_share": summary["mode_symmetric_share"],
         "f_peak_hz": summary["f_peak_hz"],
         "f_resolution_hz": summary["f_resolution_hz"],
         "wave_speed_m_s": summary["wave_speed_m_s"],
@@ -30,7 +34,10 @@ def case_row(summary: dict) -> dict:
         "core_length_median_D_l": summary.get("core_length_median_D_l"),
         "u_mean_max_m_s": stats.get("u_mean_max_m_s"),
         "u_rms_max_m_s": stats.get("u_rms_max_m_s"),
+        **{key: gas.get(key) for key in ("coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak",
+                                         "particles_change_in_window")},
         "record_length_s": summary["record_length_s"],
+        "analysed_length_s": summary["analysed_length_s"],
         "wall_time_s": run["wall_time_s"],
         "steps": run["steps"],
         "n_particles": run["n_particles"],

@@ -1,7 +1,8 @@
 """The Fig. 8 analogue: peak frequency against gas mass flow, (a) the parallel nozzle with L1,
 (b) the angle nozzle with L2; error bars are the FFT's frequency resolution (as the paper's), and
-a least-squares line f = a mdot + b where a panel has two or more frequencies (called by rule
-fig8_frequency)."""
+a least-squares line f = a mdot + b where a panel has two or more frequencies; (c) the wave speed
+u_c on the interface and the wavelength lambda = u_c / f_p of panel (a)'s cases, with their
+standard errors (called by rule fig8_frequency)."""
 
 import csv
 import json
@@ -11,7 +12,9 @@ from pathlib import Path
 import numpy as np
 
 COLUMNS = ("panel", "case", "mdot_gas_kg_h", "f_peak_hz", "f_resolution_hz", "mode", "fit_slope_hz_per_kg_h",
-           "fit_intercept_hz")
+           "fit_intercept_hz", "wave_speed_m_s", "wave_speed_uncertainty_m_s", "wavelength_m",
+           "wavelength_uncertainty_m")
+WAVE_KEYS = COLUMNS[-4:]
 
 
 def linear_fit(mdot: list[float], frequency: list[float]) -> tuple[float, float] | None:
@@ -33,15 +36,16 @@ def panel_rows(panels: dict[str, list[str]], summaries: dict[str, dict]) -> list
                          "f_peak_hz": s["f_peak_hz"], "f_resolution_hz": s["f_resolution_hz"],
                          "mode": s["mode_table3"],
                          "fit_slope_hz_per_kg_h": fit[0] if fit else None,
-                         "fit_intercept_hz": fit[1] if fit else None})
+                         "fit_intercept_hz": fit[1] if fit else None,
+                         **{key: s.get(key) for key in WAVE_KEYS}})
     return rows
 
 
 def plot(rows: list[dict], panels: dict[str, list[str]], path: str, preset: str) -> None:
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(10, 4), layout="constrained")
-    axes = fig.subplots(1, len(panels), squeeze=False)[0]
+    fig = Figure(figsize=(15, 4), layout="constrained")
+    axes = fig.subplots(1, len(panels) + 1, squeeze=False)[0]
     for ax, (letter, panel) in zip(axes, zip("ab", panels)):
         ax.set_title(f"{letter}) {panel}")
         ax.set_xlabel("gas mass flow (kg/h)")
@@ -71,8 +75,35 @@ def plot(rows: list[dict], panels: dict[str, list[str]], path: str, preset: str)
             ax.plot(mdot, slope * mdot + intercept, "--", label=f"f = {slope:.3g} mdot + {intercept:.3g}")
         if measured:
             ax.legend(fontsize="small")
+    plot_wave(axes[-1], [r for r in rows if r["panel"] == next(iter(panels), None)], next(iter(panels), ""))
     fig.suptitle(f"Fig. 8 analogue, preset {preset}: peak frequency of the liquid-presence cross-spectrum")
     fig.savefig(path, dpi=100)
+
+
+def plot_wave(ax, rows: list[dict], panel: str) -> None:
+    """Panel (c): u_c (filled) and lambda (open, right axis) against the gas flow."""
+    ax.set_title(f"c) wave speed and wavelength, {panel}")
+    ax.set_xlabel("gas mass flow (kg/h)")
+    ax.set_ylabel("wave speed u_c (m/s)")
+    measured = [r for r in rows if r["wave_speed_m_s"] is not None]
+    if not measured:
+        ax.text(0.5, 0.5, "no wave speed\n(no resolved peak, or no phase lag)", ha="center", va="center",
+                transform=ax.transAxes)
+        return
+    flows = [r["mdot_gas_kg_h"] for r in measured]
+    ax.errorbar(flows, [r["wave_speed_m_s"] for r in measured],
+                yerr=[r["wave_speed_uncertainty_m_s"] or 0 for r in measured], fmt="s", capsize=4, label="u_c")
+    for r in measured:
+        ax.annotate(r["case"], (r["mdot_gas_kg_h"], r["wave_speed_m_s"]), textcoords="offset points",
+                    xytext=(6, 6), fontsize="small")
+    right = ax.twinx()
+    right.set_ylabel("wavelength lambda (mm)")
+    right.errorbar(flows, [1e3 * r["wavelength_m"] for r in measured],
+                   yerr=[1e3 * (r["wavelength_uncertainty_m"] or 0) for r in measured], fmt="s", mfc="none",
+                   color="C1", capsize=4, label="lambda")
+    ax.set_xlim(min(r["mdot_gas_kg_h"] for r in rows) - 1, max(r["mdot_gas_kg_h"] for r in rows) + 1)
+    handles = ax.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
+    ax.legend(handles, ["u_c", "lambda"], fontsize="small")
 
 
 if "snakemake" in globals():
