@@ -494,6 +494,12 @@ def test_one_segment_resolves_what_four_cannot():
     # The segment is cut from what the start-up leaves, not from the whole record.
     late = analyze(ds, start_up_s=370 / 2 / FS_HZ, segments_per_record=1)
     assert late["f_resolution_hz"] == pytest.approx(FS_HZ / 185)
+    # The camera's frames follow the same rule: 22 frames at 1200 Hz over the 18.5 ms.
+    filmed = ds.merge(blob_train_images(f_hz=300.0, uc=3.0, n_frames=22, n_rows=8, n_cols=60))
+    assert analyze(filmed, start_up_s=0.0)["pod_f_resolution_hz"] == pytest.approx(CAMERA_FPS / 5)
+    pod = analyze(filmed, start_up_s=0.0, segments_per_record=1)
+    assert pod["pod_f_resolution_hz"] == pytest.approx(CAMERA_FPS / 22)
+    assert abs(pod["pod_f_hz"] - 300.0) <= pod["pod_f_resolution_hz"]
 
 
 @pytest.mark.parametrize("kwargs, message", [

@@ -196,8 +196,11 @@ def analyze(
         pod_energy_fraction=None,
     )
     if "image" in dataset:
-        # nperseg counts probe samples, not frames: the image spectra keep their default.
-        pod = snapshot_pod(dataset, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
+        # nperseg counts probe samples, not frames: the image spectra keep their default, unless the
+        # segment is given as a share of the record, which applies to the frames as well.
+        frames = dataset.sizes["frame"]
+        pod_nperseg = max(frames // segments_per_record, 2) if segments_per_record is not None and frames >= 2 else None
+        pod = snapshot_pod(dataset, nperseg=pod_nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
         result.update(
             pod_f_hz=float(pod["peak_frequency"].values[0]),
             pod_f_resolution_hz=pod.attrs["f_resolution_hz"],
