@@ -28,7 +28,11 @@ def plot_spectrum(spectrum: xr.Dataset, path: str | Path, title: str = "") -> Pa
     frequency = spectrum["frequency"].values[1:]  # skip 0 Hz: log axis, and it is detrended away
     magnitude = np.abs(spectrum["csd"].values[1:])
     ax_csd.semilogy(frequency, np.where(magnitude > 0, magnitude, np.nan))
-    ax_coh.plot(frequency, spectrum["coherence"].values[1:])
+    if spectrum.attrs["n_segments"] >= 2:
+        ax_coh.plot(frequency, spectrum["coherence"].values[1:])
+    else:  # one FFT over the record: its coherence is 1 at every frequency by construction
+        ax_coh.text(0.5, 0.5, "one segment: no coherence (it is 1 by construction)", ha="center", va="center",
+                    transform=ax_coh.transAxes)
     f_peak, df = spectrum.attrs["f_peak_hz"], spectrum.attrs["f_resolution_hz"]
     for ax in (ax_csd, ax_coh):
         ax.axvspan(f_peak - df, f_peak + df, color="tab:orange", alpha=0.25, label=f"f_p = {f_peak:.4g} ± {df:.2g} Hz")
