@@ -50,7 +50,8 @@ def _cmd_validate(args) -> int:
         print(f"sphstudy validate: error: unknown case {args.name!r}; allowed: {', '.join(VALIDATION_CASES)}",
               file=sys.stderr)
         return 2
-    overrides = {k: getattr(args, k) for k in ("kernel", "viscosity", "shifting", "riemann_dissipation", "riemann_switch", "viscosity_mean")
+    overrides = {k: getattr(args, k) for k in ("kernel", "viscosity", "shifting", "riemann_dissipation", "riemann_switch",
+                                               "viscosity_mean", "transport_velocity")
                  if getattr(args, k) is not None}
     options = {}
     if overrides:
@@ -325,6 +326,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="Riemann pair-pressure dissipation, the limiter's slope eta (0: off; Zhang et al. 3)")
     v.add_argument("--no-riemann-switch", dest="riemann_switch", action="store_const", const=False,
                    help="apply the Riemann dissipation without Balsara's shear switch")
+    v.add_argument("--transport-velocity", type=float, dest="transport_velocity", metavar="F",
+                   help="transport-velocity formulation, background pressure F rho0 c^2 (0: off; Adami et al. 1)")
     v.add_argument("--viscosity-mean", dest="viscosity_mean", choices=VISCOSITY_MEANS,
                    help="inter-particle viscosity of two phases (default: the case's)")
     v.add_argument("--p-back", type=float, dest="p_back", help="background pressure [Pa]")

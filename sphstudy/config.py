@@ -134,6 +134,10 @@ class Numerics:
     # Scale it with Balsara's switch |div u| / (|div u| + |curl u|) (1995), which spares shear
     # layers: without it the mixing layer's growth rate fell 17 % at 5 particles across delta.
     riemann_switch: bool = True
+    # Transport-velocity formulation (beyond the paper; 0 = off, no pass): particles are
+    # advected at u + (dt/2) a_b, the push of a background pressure F rho0 c^2 of their phase,
+    # which never enters the momentum (Adami, Hu & Adams 2013; they take F = 1). This is F.
+    transport_velocity: float = 0.0
     reorder_interval: int = 16  # least steps between reorderings by cell (0: never)
     neighbor_skin: float = 0.3  # Verlet skin of the neighbour lists [dx]
     max_speed: float = 0.0  # blow-up threshold [m/s]; 0: 10 x the largest speed of sound
@@ -160,6 +164,7 @@ class Numerics:
             _check_range("Numerics", name, getattr(self, name), 0.0, 10.0, lo_open=True)
         _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
         _check_range("Numerics", "riemann_dissipation", self.riemann_dissipation, 0.0, 100.0)
+        _check_range("Numerics", "transport_velocity", self.transport_velocity, 0.0, 100.0)
         _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
         _check_int("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)
         _check_range("Numerics", "max_speed", self.max_speed, 0.0, None, unit="m/s")

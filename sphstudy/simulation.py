@@ -31,6 +31,7 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.shifting = num.shifting
     p.riemann_dissipation = num.riemann_dissipation
     p.riemann_switch = num.riemann_switch
+    p.transport_velocity = num.transport_velocity
     p.neighbor_skin = num.neighbor_skin
     p.max_speed = num.max_speed
     p.p_back = float(scene.p_back)
@@ -132,9 +133,9 @@ class Simulation:
 
     # --- checkpoints ----------------------------------------------------------------------
     _STATE_FIELDS = ("pos", "vel", "acc", "wall_vel", "rho", "p", "mass", "vol", "phase", "kind", "id", "group",
-                     "shear_switch")
+                     "shear_switch", "transport_acc")
     #: Fields added after checkpoints had been written, with the value such a checkpoint stands for.
-    _ADDED_FIELDS = {"shear_switch": 0.0}
+    _ADDED_FIELDS = {"shear_switch": 0.0, "transport_acc": 0.0}
 
     def state(self) -> dict:
         """Everything needed to continue this run bit for bit (copies of the particle fields,

@@ -10,6 +10,7 @@ import pytest
 
 from sphstudy.cases import channel, couette, hydrostatic, poiseuille, run_validation, taylor_green
 from sphstudy.config import Numerics
+from sphstudy.simulation import Simulation
 
 
 @pytest.fixture(scope="module")
@@ -60,10 +61,30 @@ def taylor_green_runs():
 
 def test_taylor_green_decays_at_the_viscous_rate(taylor_green_runs):
     r = taylor_green_runs[40]
-    # With shifting, N = 40: max-speed error 1.9 %, L1 6.5 %; without shifting the same run
-    # ends 60 % off, so these bounds separate a working scheme from the unshifted one.
-    assert r.error < 0.04
+    # With shifting, N = 40: L1 6.5 % at t = 0.5; without shifting the same run ends 60-70 %
+    # off, so the bound separates a working scheme from the unshifted one. The maximum speed's
+    # error at t = 0.5 (1.9 %) is not asserted: it is one particle's, and over the run it swings
+    # to tens of per cent (README, "Taylor-Green").
     assert r.extra["l1_velocity"] < 0.1
+    assert r.extra["max_speed_error_worst"] >= r.error
+
+
+def test_viscous_operators_on_the_vortex():
+    """The decay rate each viscous operator gives the vortex at t = 0, on the lattice
+    (taylor_green.initial_decay_rate), against b = -8 pi^2 / Re.
+
+    Morris et al.'s form converges: 1.45 % and 0.31 % at N = 25 and 50 (0.03 % at 100). The
+    paper's Eq. 7 with K = 8 is 16.0 % and 16.7 % too fast (16.9 % at 100): its error belongs to
+    the support of 3 dx, not to N (5.4 % at 4 dx, 1.9 % at 5 dx, a NumPy evaluation)."""
+    err = {}
+    for visc in ("macia2011", "morris1997"):
+        for n in (25, 50):
+            sim = Simulation(taylor_green.build_scene(n, Numerics(viscosity=visc)), threads=1)
+            err[visc, n] = (taylor_green.initial_decay_rate(sim) - taylor_green.DECAY) / abs(taylor_green.DECAY)
+    assert abs(err["morris1997", 50]) < 0.005
+    assert abs(err["morris1997", 50]) < 0.5 * abs(err["morris1997", 25])
+    assert 0.14 < -err["macia2011", 50] < 0.19
+    assert abs(err["macia2011", 50] - err["macia2011", 25]) < 0.02
 
 
 def test_taylor_green_converges(taylor_green_runs):

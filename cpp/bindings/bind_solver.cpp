@@ -135,6 +135,7 @@ void bind_solver(py::module_& m) {
       .def_readwrite("shifting", &SolverParams::shifting)
       .def_readwrite("riemann_dissipation", &SolverParams::riemann_dissipation)
       .def_readwrite("riemann_switch", &SolverParams::riemann_switch)
+      .def_readwrite("transport_velocity", &SolverParams::transport_velocity)
       .def_readwrite("reorder_interval", &SolverParams::reorder_interval)
       .def_readwrite("neighbor_skin", &SolverParams::neighbor_skin)
       .def_readwrite("max_speed", &SolverParams::max_speed)
@@ -308,6 +309,8 @@ void bind_solver(py::module_& m) {
   bind_field_view(solver, "vol", &Particles::vol, 1, "(n,) volume per unit depth [m^2]");
   bind_field_view(solver, "shear_switch", &Particles::shear_switch, 1,
                   "(n,) Balsara's |div u| / (|div u| + |curl u|) of the last step (Riemann dissipation) [-]");
+  bind_field_view(solver, "transport_acc", &Particles::transport_acc, 2,
+                  "(n, 2) background-pressure push of the transport velocity, last step [m/s^2]");
   bind_field_view(solver, "phase", &Particles::phase, 1, "(n,) phase index");
   bind_field_view(solver, "kind", &Particles::kind, 1, "(n,) particle kind");
   bind_field_view(solver, "id", &Particles::id, 1, "(n,) particle id");

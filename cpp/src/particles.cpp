@@ -29,7 +29,7 @@ void compact(std::vector<T>& field, const std::vector<std::uint8_t>& flag, int w
 }  // namespace
 
 void Particles::reserve(Index n) {
-  for (auto* v : {&pos, &vel, &acc, &wall_vel}) v->reserve(2 * n);
+  for (auto* v : {&pos, &vel, &acc, &wall_vel, &transport_acc}) v->reserve(2 * n);
   for (auto* v : {&rho, &p, &mass, &vol, &shear_switch}) v->reserve(n);
   for (auto* v : {&phase, &kind, &id, &group}) v->reserve(n);
 }
@@ -37,7 +37,7 @@ void Particles::reserve(Index n) {
 Index Particles::append(Index n) {
   const Index first = size();
   const Index total = first + n;
-  for (auto* v : {&pos, &vel, &acc, &wall_vel}) v->resize(2 * total, 0.0);
+  for (auto* v : {&pos, &vel, &acc, &wall_vel, &transport_acc}) v->resize(2 * total, 0.0);
   for (auto* v : {&rho, &p, &mass, &vol, &shear_switch}) v->resize(total, 0.0);
   phase.resize(total, 0);
   kind.resize(total, 0);
@@ -48,19 +48,19 @@ Index Particles::append(Index n) {
 }
 
 void Particles::remove_flagged(const std::vector<std::uint8_t>& flag) {
-  for (auto* v : {&pos, &vel, &acc, &wall_vel}) compact(*v, flag, 2);
+  for (auto* v : {&pos, &vel, &acc, &wall_vel, &transport_acc}) compact(*v, flag, 2);
   for (auto* v : {&rho, &p, &mass, &vol, &shear_switch}) compact(*v, flag, 1);
   for (auto* v : {&phase, &kind, &id, &group}) compact(*v, flag, 1);
 }
 
 void Particles::permute(const std::vector<Index>& order) {
-  for (auto* v : {&pos, &vel, &acc, &wall_vel}) gather(*v, order, 2, scratch_real_);
+  for (auto* v : {&pos, &vel, &acc, &wall_vel, &transport_acc}) gather(*v, order, 2, scratch_real_);
   for (auto* v : {&rho, &p, &mass, &vol, &shear_switch}) gather(*v, order, 1, scratch_real_);
   for (auto* v : {&phase, &kind, &id, &group}) gather(*v, order, 1, scratch_int_);
 }
 
 std::size_t Particles::bytes_per_particle() const {
-  return 4 * 2 * sizeof(Real) + 5 * sizeof(Real) + 4 * sizeof(std::int32_t);
+  return 5 * 2 * sizeof(Real) + 5 * sizeof(Real) + 4 * sizeof(std::int32_t);
 }
 
 }  // namespace sphcore

@@ -10,6 +10,7 @@
 #include "sphcore/boundary/walls_adami2012.hpp"
 #include "sphcore/fluid_passes.hpp"
 #include "sphcore/sampling.hpp"
+#include "sphcore/terms/transport_velocity.hpp"
 
 namespace sphcore {
 
@@ -179,6 +180,7 @@ void Solver::compute_state(const Kernel& kernel) {
     terms::surface_tension_adami2010(ps_, nl_, params_.domain, kernel, sigma_, interface_, active_, params_.hoop_curvature,
                                      slice_geometry());
   }
+  if (params_.transport_velocity > 0) transport_velocity_pass(kernel);
   if (params_.cylindrical_viscosity && surface_tension_) {
     // The force pass left the cylindrical viscosity of these particles for after surface
     // tension: the order in which the terms are added, as when it had a pass of its own.
@@ -240,6 +242,15 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   if (fp.riemann_eta > 0) with_phases(std::true_type{});
   else with_phases(std::false_type{});
   if (fp.switch_out) std::copy(riemann_switch_.begin(), riemann_switch_.end(), ps_.shear_switch.begin());
+}
+
+template <class Kernel>
+void Solver::transport_velocity_pass(const Kernel& kernel) {
+  // The stress term reads the a_b its particles drifted with: the new one goes to a scratch
+  // array and replaces the field only once the pass is over.
+  terms::transport_velocity_terms(ps_, nl_, active_, params_.domain, kernel, phases_, params_.transport_velocity,
+                                  dt_drift_, transport_next_);
+  std::copy(transport_next_.begin(), transport_next_.end(), ps_.transport_acc.begin());
 }
 
 void Solver::apply_shifting(Real dt) {
@@ -341,6 +352,7 @@ void Solver::step_with(const Kernel& kernel, Real dt_cap) {
   const Domain& dom = params_.domain;
   // Kick (half) and drift. Walls move with their prescribed velocity.
   Real vmax2 = 0;
+  const bool transport = params_.transport_velocity > 0;
 #pragma omp parallel for schedule(static) reduction(max : vmax2)
   for (Index i = 0; i < n; ++i) {
     Real* v = &ps_.vel[2 * i];
@@ -351,6 +363,10 @@ void Solver::step_with(const Kernel& kernel, Real dt_cap) {
       v[1] += 0.5 * dt * ps_.acc[2 * i + 1];
       vx = v[0];
       vy = v[1];
+      if (transport) {  // the transport velocity u~ = u + (dt/2) a_b
+        vx += 0.5 * dt * ps_.transport_acc[2 * i];
+        vy += 0.5 * dt * ps_.transport_acc[2 * i + 1];
+      }
     } else {
       vx = ps_.wall_vel[2 * i];
       vy = ps_.wall_vel[2 * i + 1];
@@ -361,6 +377,7 @@ void Solver::step_with(const Kernel& kernel, Real dt_cap) {
     dom.wrap_position(x[0], x[1]);
   }
   travel_since_build_ += std::sqrt(vmax2) * dt;
+  dt_drift_ = dt;
   ++steps_;
   time_ += dt;
   check_in_domain();

@@ -68,12 +68,22 @@ SHIFTING = 32.0
 DEFAULT_NUMERICS = Numerics(shifting=SHIFTING)
 
 
+def initial_decay_rate(sim: Simulation) -> float:
+    """The decay rate the discrete operators give the vortex at t = 0: the projection of the
+    acceleration on the velocity, sum m a . u / sum m u . u, which is b exactly (the pressure
+    gradient is orthogonal to a divergence-free periodic u, so this measures the viscous operator
+    alone, before the lattice has moved)."""
+    u, a, m = sim.velocities, sim.accelerations, sim.mass
+    return float(np.sum(m * np.sum(a * u, axis=1)) / np.sum(m * np.sum(u * u, axis=1)))
+
+
 def run(n: int = 50, threads: int | None = None, numerics: Numerics | None = None, p_back: float = P_BACK,
         samples: int = 10) -> ValidationResult:
     numerics = numerics or DEFAULT_NUMERICS
     scene = build_scene(n, numerics, p_back)
     t0 = time.perf_counter()
     sim = Simulation(scene, threads=threads)
+    b_initial = initial_decay_rate(sim)
     times, umax, umax_exact = [0.0], [sim.max_speed()], [float(np.max(np.hypot(*exact_velocity(sim.positions, 0).T)))]
     energy = [sim.kinetic_energy()]
     for t in np.linspace(T_END / samples, T_END, samples):
@@ -92,13 +102,20 @@ def run(n: int = 50, threads: int | None = None, numerics: Numerics | None = Non
     ue = exact_velocity(sim.positions, sim.time)
     speed_exact = np.hypot(ue[:, 0], ue[:, 1])
     l1 = float(np.mean(np.abs(speed - speed_exact)) / np.mean(speed_exact))
+    # The maximum speed is one particle's: the error at t_end alone is whatever the noise is
+    # then (at N = 50 it swings to +73 % at t = 0.125 and back to 1.5 % at t = 0.5), so the
+    # worst over the samples is reported beside it.
+    speed_errors = np.abs(umax[1:] - umax_exact[1:]) / umax_exact[1:]
     return ValidationResult(
         name="taylor_green", n=n, particles=sim.n_particles, steps=sim.steps, wall_s=wall,
         metric=f"|max|u| - U exp(b t)| / U exp(b t) at t = {T_END} (b = -8 pi^2 / Re, Re = {RE:g}), "
                "the exact maximum taken over the particle positions",
         error=float(abs(umax[-1] - umax_exact[-1]) / umax_exact[-1]), reference=REFERENCE,
         threads=sim.threads,
-        extra={"l1_velocity": l1, "decay_rate": b_fit, "decay_rate_exact": DECAY,
+        extra={"l1_velocity": l1, "max_speed_error_worst": float(np.max(speed_errors)),
+               "initial_decay_rate": b_initial, "initial_decay_rate_error": abs(b_initial - DECAY) / abs(DECAY),
+               "decay_rate": b_fit, "decay_rate_exact": DECAY,
                "decay_rate_error": abs(b_fit - DECAY) / abs(DECAY), "p_back_pa": p_back,
-               "shifting": numerics.shifting, "viscosity": numerics.viscosity, "kernel": numerics.kernel,
+               "shifting": numerics.shifting, "transport_velocity": numerics.transport_velocity,
+               "viscosity": numerics.viscosity, "kernel": numerics.kernel,
                "max_speed_history": {f"{t:.3f}": float(u) for t, u in zip(times, umax)}})

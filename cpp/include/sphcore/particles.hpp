@@ -21,6 +21,10 @@ struct Particles {
   // the Riemann dissipation of the next (fluid_passes.hpp); a field so that it follows the
   // particle through reorderings, inflows and outflows. Zero until the first evaluation.
   std::vector<Real> shear_switch;
+  // Background-pressure acceleration of the transport-velocity formulation from the last force
+  // evaluation (terms/transport_velocity.hpp), interleaved: the next drift moves a particle at
+  // u + (dt/2) transport_acc. Zero when the formulation is off.
+  std::vector<Real> transport_acc;
   std::vector<std::int32_t> phase, kind, id;
   // Visibility group (see NeighborList::build): 0 for particles that see everything, k > 0 for
   // those that belong to duct k of a nozzle, so that fluids on the two sides of a wall thinner

@@ -42,6 +42,11 @@ struct SolverParams {
   // Scale it pair by pair with Balsara's switch |div u| / (|div u| + |curl u|), which spares
   // shear layers (fluid_passes.hpp: ForceParams::riemann_switch).
   bool riemann_switch = true;
+  // Transport-velocity formulation (beyond the paper; off by default): particles are advected
+  // at u + (dt/2) a_b, a_b the push of a background pressure p_b = F rho0 c^2 of their phase,
+  // and the momentum gains the stress of that relative motion (terms/transport_velocity.hpp;
+  // Adami, Hu & Adams 2013). This is F; 0 switches it off and skips its pass.
+  Real transport_velocity = 0.0;
   int reorder_interval = 16;      // least steps between reorderings of the particles by cell
   // Verlet skin [dx]: lists hold neighbours within support + skin and are rebuilt only once
   // particles may have travelled skin / 2, so most steps skip the neighbour search.
@@ -160,6 +165,7 @@ class Solver {
   template <class Kernel> void compute_state(const Kernel& kernel);
   template <class Kernel, class Viscosity> void compute_forces(const Kernel& kernel, const Viscosity& viscosity);
   void apply_shifting(Real dt);
+  template <class Kernel> void transport_velocity_pass(const Kernel& kernel);
   terms::SliceGeometry slice_geometry() const;
   template <class Kernel> void step_with(const Kernel& kernel, Real dt_cap);
   void rebuild_neighbors(bool force = false);
@@ -176,6 +182,8 @@ class Solver {
   ActivePairs active_;  // entries of nl_ inside the support, set by the density pass
   std::vector<Real> ghost_vel_, grad_c_;
   std::vector<Real> riemann_switch_;  // Balsara's factors of this step, copied to Particles::shear_switch after the pass
+  std::vector<Real> transport_next_;  // a_b of this force evaluation, copied to Particles::transport_acc after it
+  Real dt_drift_ = 0.0;  // the step the last drift took (0 before the first: no relative motion yet)
   std::vector<Real> cyl_deferred_;  // cylindrical viscosity of interface particles, added after surface tension
   bool surface_tension_ = false;
   Real sigma_ = 0.0, rho_sigma_ = 0.0;
