@@ -51,7 +51,7 @@ def _cmd_validate(args) -> int:
               file=sys.stderr)
         return 2
     overrides = {k: getattr(args, k) for k in ("kernel", "viscosity", "shifting", "riemann_dissipation", "riemann_switch",
-                                               "viscosity_mean", "transport_velocity")
+                                               "viscosity_mean", "transport_velocity", "edac", "pressure_gradient")
                  if getattr(args, k) is not None}
     options = {}
     if overrides:
@@ -309,7 +309,7 @@ def _cmd_analyze(rest: list[str]) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     from .cases.registry import VALIDATION_CASES
-    from .config import KERNELS, VISCOSITIES, VISCOSITY_MEANS
+    from .config import KERNELS, PRESSURE_GRADIENTS, VISCOSITIES, VISCOSITY_MEANS
 
     parser = argparse.ArgumentParser(prog="sphstudy", description="SPH for twin-fluid atomizers: validation, "
                                      "benchmarks and analysis.")
@@ -328,6 +328,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="apply the Riemann dissipation without Balsara's shear switch")
     v.add_argument("--transport-velocity", type=float, dest="transport_velocity", metavar="F",
                    help="transport-velocity formulation, background pressure F rho0 c^2 (0: off; Adami et al. 1)")
+    v.add_argument("--edac", type=float, metavar="ALPHA",
+                   help="EDAC pressure evolution, nu_e = ALPHA h c / 8 (0: off; Ramachandran & Puri 0.5)")
+    v.add_argument("--pressure-gradient", dest="pressure_gradient", choices=PRESSURE_GRADIENTS,
+                   help="pair pressure of the momentum equation: p_a + p_b (symmetric, the paper's) or p_b - p_a")
     v.add_argument("--viscosity-mean", dest="viscosity_mean", choices=VISCOSITY_MEANS,
                    help="inter-particle viscosity of two phases (default: the case's)")
     v.add_argument("--p-back", type=float, dest="p_back", help="background pressure [Pa]")

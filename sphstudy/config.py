@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 KERNELS = ("quintic", "wendland_c2")
+PRESSURE_GRADIENTS = ("symmetric", "difference")
 VISCOSITIES = ("macia2011", "morris1997")
 VISCOSITY_MEANS = ("density_weighted", "harmonic")
 INTERFACE_PRESSURES = ("density_weighted", "sum")
@@ -138,6 +139,13 @@ class Numerics:
     # advected at u + (dt/2) a_b, the push of a background pressure F rho0 c^2 of their phase,
     # which never enters the momentum (Adami, Hu & Adams 2013; they take F = 1). This is F.
     transport_velocity: float = 0.0
+    # Pair pressure of the momentum equation: "symmetric", p_a + p_b (the paper's Eq. 7), or
+    # "difference", p_b - p_a, in which a uniform pressure does not act (see fluid_passes.hpp).
+    pressure_gradient: str = "symmetric"
+    # EDAC (beyond the paper; 0 = off, no pass): the fluid's pressure evolves by
+    # dp/dt = -rho c^2 div u + (alpha h_s c / 8) lap p instead of following the summation density
+    # through Eq. 8 (Ramachandran & Puri 2019, who use alpha = 0.5). This is alpha.
+    edac: float = 0.0
     reorder_interval: int = 16  # least steps between reorderings by cell (0: never)
     neighbor_skin: float = 0.3  # Verlet skin of the neighbour lists [dx]
     max_speed: float = 0.0  # blow-up threshold [m/s]; 0: 10 x the largest speed of sound
@@ -153,6 +161,9 @@ class Numerics:
         if self.interface_pressure not in INTERFACE_PRESSURES:
             raise ValueError(f"Numerics.interface_pressure = {self.interface_pressure!r} is unknown: allowed "
                              f"{', '.join(INTERFACE_PRESSURES)}")
+        if self.pressure_gradient not in PRESSURE_GRADIENTS:
+            raise ValueError(f"Numerics.pressure_gradient = {self.pressure_gradient!r} is unknown: allowed "
+                             f"{', '.join(PRESSURE_GRADIENTS)}")
         _check_range("Numerics", "support_over_dx", self.support_over_dx, 1.5, 6.0)
         _check_range("Numerics", "interface_threshold", self.interface_threshold, 0.0, 1.0, lo_open=True)
         _check_int("Numerics", "normal_smoothing_passes", self.normal_smoothing_passes, 1, 10)
@@ -165,6 +176,7 @@ class Numerics:
         _check_range("Numerics", "shifting", self.shifting, 0.0, 100.0)
         _check_range("Numerics", "riemann_dissipation", self.riemann_dissipation, 0.0, 100.0)
         _check_range("Numerics", "transport_velocity", self.transport_velocity, 0.0, 100.0)
+        _check_range("Numerics", "edac", self.edac, 0.0, 10.0)
         _check_range("Numerics", "neighbor_skin", self.neighbor_skin, 0.0, 3.0)
         _check_int("Numerics", "reorder_interval", self.reorder_interval, 0, 10_000)
         _check_range("Numerics", "max_speed", self.max_speed, 0.0, None, unit="m/s")

@@ -32,6 +32,8 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
     p.riemann_dissipation = num.riemann_dissipation
     p.riemann_switch = num.riemann_switch
     p.transport_velocity = num.transport_velocity
+    p.pressure_difference = num.pressure_gradient == "difference"
+    p.edac = num.edac
     p.neighbor_skin = num.neighbor_skin
     p.max_speed = num.max_speed
     p.p_back = float(scene.p_back)

@@ -136,6 +136,8 @@ void bind_solver(py::module_& m) {
       .def_readwrite("riemann_dissipation", &SolverParams::riemann_dissipation)
       .def_readwrite("riemann_switch", &SolverParams::riemann_switch)
       .def_readwrite("transport_velocity", &SolverParams::transport_velocity)
+      .def_readwrite("pressure_difference", &SolverParams::pressure_difference)
+      .def_readwrite("edac", &SolverParams::edac)
       .def_readwrite("reorder_interval", &SolverParams::reorder_interval)
       .def_readwrite("neighbor_skin", &SolverParams::neighbor_skin)
       .def_readwrite("max_speed", &SolverParams::max_speed)

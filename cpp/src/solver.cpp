@@ -10,6 +10,7 @@
 #include "sphcore/boundary/walls_adami2012.hpp"
 #include "sphcore/fluid_passes.hpp"
 #include "sphcore/sampling.hpp"
+#include "sphcore/terms/edac_pressure.hpp"
 #include "sphcore/terms/transport_velocity.hpp"
 
 namespace sphcore {
@@ -143,6 +144,10 @@ std::vector<Index> Solver::neighbors_of(Index i) const {
 template <class Kernel>
 void Solver::compute_state(const Kernel& kernel) {
   double t0 = omp_get_wtime();
+  // With EDAC the density pass still gives the volumes, but a fluid particle keeps its evolved
+  // pressure, not the equation of state's.
+  const bool keep_pressures = params_.edac > 0 && edac_started_;
+  if (keep_pressures) edac_kept_ = ps_.p;
   if (surface_tension_) {
     near_interface_.assign(ps_.size(), 0);
     density_and_pressure<Kernel, true>(ps_, nl_, params_.domain, kernel, phases_, params_.p_back, false,
@@ -152,6 +157,11 @@ void Solver::compute_state(const Kernel& kernel) {
       if (near_interface_[i]) interface_.particles.push_back(i);
   } else {
     density_and_pressure(ps_, nl_, params_.domain, kernel, phases_, params_.p_back, false, nullptr, &active_);
+  }
+  if (keep_pressures) {
+    const Index n = ps_.size();
+    for (Index i = 0; i < n; ++i)
+      if (ps_.is_fluid(i)) ps_.p[i] = edac_kept_[i];
   }
   double t1 = omp_get_wtime();
   timers_.density += t1 - t0;
@@ -166,6 +176,24 @@ void Solver::compute_state(const Kernel& kernel) {
                                      ghost_vel_, characteristic ? &outlet_ : nullptr);
   else
     ghost_vel_.resize(2 * static_cast<std::size_t>(ps_.size()));  // never read, but a valid array
+  if (params_.edac > 0) {
+    // p^(n+1) = p^n + dt dp/dt from the drifted positions and the half-step velocity, before
+    // the forces read it: the pressure advances as the positions do (a leapfrog; advancing it
+    // after the forces instead made a sound wave grow 8.5 % per period).
+    if (edac_started_) {
+      const Real eta = params_.eta_over_h * kernel.h;
+      terms::edac_pressure_rate(ps_, nl_, active_, params_.domain, kernel, phases_, params_.edac, eta * eta,
+                                ghost_vel_, edac_rate_);
+      const Index n = ps_.size();
+      for (Index i = 0; i < n; ++i)
+        if (ps_.is_fluid(i)) ps_.p[i] += dt_drift_ * edac_rate_[i];
+      // The walls' pressures follow the fluid's new ones.
+      if (boundary_particles)
+        boundary::update_walls_adami2012(ps_, nl_, params_.domain, kernel, params_.body_force, params_.p_back,
+                                         ghost_vel_, characteristic ? &outlet_ : nullptr);
+    }
+    edac_started_ = true;
+  }
   t0 = omp_get_wtime();
   timers_.walls += t0 - t1;
   if (params_.viscosity == ViscosityKind::Macia2011)
@@ -201,6 +229,7 @@ void Solver::compute_forces(const Kernel& kernel, const Viscosity& viscosity) {
   fp.eta2 = eta * eta;
   fp.g = params_.body_force;
   fp.riemann_eta = params_.riemann_dissipation;
+  fp.own_pressure_sign = params_.pressure_difference ? -1.0 : 1.0;
   if (fp.riemann_eta > 0 && params_.riemann_switch) {
     // This step's factors go to a scratch array: the pass still reads the last step's.
     riemann_switch_.assign(static_cast<std::size_t>(ps_.size()), 0.0);
@@ -553,6 +582,7 @@ void Solver::restore(Real time, long steps, long list_builds, long last_reorder_
   pos_at_build_ = positions_at_build;
   std::copy(now.begin(), now.end(), ps_.pos.begin());
   travel_since_build_ = travel_since_build;
+  edac_started_ = true;  // the checkpoint's pressures are the evolved ones
   update_time_step();
   initialized_ = true;
 }

@@ -237,6 +237,11 @@ struct ForceParams {
   Real switch_floor = 0.0;
   // The cylindrical viscosity of a 2D slice (Eqs. 11-12), fused into this pass; null: off.
   const terms::CylindricalViscosity* cylindrical = nullptr;
+  // +1: the pair pressure p_a + p_b of Eq. 7 (momentum conserved pair by pair; a uniform
+  // pressure acts through the lattice's residue sum_b V_b grad W_ab). -1: p_b - p_a, the
+  // gradient that a uniform pressure does not enter (zeroth-order consistent, momentum not
+  // conserved exactly). Scales p_a once per particle, so it costs no work per pair.
+  Real own_pressure_sign = 1.0;
 };
 
 // With `Gradients`, the force pass also accumulates the zeroth-order residue
@@ -296,6 +301,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       const D xa = gather(pos, a2), ya = gather(pos + 1, a2);
       const D uxa = gather(vel, a2), uya = gather(vel + 1, a2);
       const D pa = gather(prs, a), rhoa = gather(rho, a);
+      const D pa_pair = pa * D(fp.own_pressure_sign);  // p_a + p_b, or p_b - p_a (ForceParams)
       const I pha = gather(phase, a);
       const D mua = gather(mu, pha);
       [[maybe_unused]] D ca(0.0), eta_r(0.0), sw_a(1.0);
@@ -365,7 +371,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
             if (fp.riemann_switch) beta = beta * D(0.5) * (sw_a + gather(fp.riemann_switch, b));
             pb = pb + D(2.0) * rhoa * rhob / (rhoa + rhob) * beta * closing;
           }
-          terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
+          terms::pressure_gradient(Vb, pa_pair, pb, dW_r, dx, dy, fx, fy);
           if (any(boundary)) {
             ubx = gather_if(boundary, ubx, ghost, b2);
             uby = gather_if(boundary, uby, ghost + 1, b2);
@@ -482,6 +488,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
       const Real xa = pos[2 * a], ya = pos[2 * a + 1];
       const Real uxa = vel[2 * a], uya = vel[2 * a + 1];
       const Real pa = prs[a], rhoa = rho[a];
+      const Real pa_pair = pa * fp.own_pressure_sign;  // p_a + p_b, or p_b - p_a (ForceParams)
       const Real mua = phases[phase[a]].mu;
       Real fx = 0, fy = 0, gcx = 0, gcy = 0, gxx = 0, gxy = 0, gyx = 0, gyy = 0, norm_y = 0;
       [[maybe_unused]] bool beside_boundary = false;
@@ -521,7 +528,7 @@ void pressure_viscous_forces(Particles& ps, const NeighborList& nl, const Domain
             }
           }
         }
-        terms::pressure_gradient(Vb, pa, pb, dW_r, dx, dy, fx, fy);
+        terms::pressure_gradient(Vb, pa_pair, pb, dW_r, dx, dy, fx, fy);
         if constexpr (Gradients) {
           const Real wx = Vb * dW_r * dx, wy = Vb * dW_r * dy;  // V_b grad_a W_ab
           gcx += wx;

@@ -47,6 +47,13 @@ struct SolverParams {
   // and the momentum gains the stress of that relative motion (terms/transport_velocity.hpp;
   // Adami, Hu & Adams 2013). This is F; 0 switches it off and skips its pass.
   Real transport_velocity = 0.0;
+  // Pair pressure of the momentum equation: p_a + p_b (Eq. 7, false) or p_b - p_a (true;
+  // fluid_passes.hpp, ForceParams::own_pressure_sign).
+  bool pressure_difference = false;
+  // EDAC (beyond the paper; off by default): fluid pressures evolve by dp/dt = -rho c^2 div u
+  // + nu_e lap p, nu_e = alpha h_s c / 8 (terms/edac_pressure.hpp), from the equation of
+  // state's values at the start. This is alpha (Ramachandran & Puri: 0.5); 0 skips its pass.
+  Real edac = 0.0;
   int reorder_interval = 16;      // least steps between reorderings of the particles by cell
   // Verlet skin [dx]: lists hold neighbours within support + skin and are rebuilt only once
   // particles may have travelled skin / 2, so most steps skip the neighbour search.
@@ -183,6 +190,8 @@ class Solver {
   std::vector<Real> ghost_vel_, grad_c_;
   std::vector<Real> riemann_switch_;  // Balsara's factors of this step, copied to Particles::shear_switch after the pass
   std::vector<Real> transport_next_;  // a_b of this force evaluation, copied to Particles::transport_acc after it
+  std::vector<Real> edac_rate_, edac_kept_;  // dp/dt of this evaluation; the evolved pressures across the density pass
+  bool edac_started_ = false;  // the pressures are the evolved ones (after the first evaluation or a restore)
   Real dt_drift_ = 0.0;  // the step the last drift took (0 before the first: no relative motion yet)
   std::vector<Real> cyl_deferred_;  // cylindrical viscosity of interface particles, added after surface tension
   bool surface_tension_ = false;
