@@ -44,6 +44,12 @@ def segment_length(
     return nperseg
 
 
+def segment_for_share(n_samples: int, segments_per_record: int) -> int:
+    """The segment that cuts a record of ``n_samples`` into ``segments_per_record`` pieces
+    (at least 2 samples): the campaign's ``spectrum_segments``, for probes and frames alike."""
+    return max(n_samples // segments_per_record, 2)
+
+
 def welch_segment_count(n_samples: int, nperseg: int) -> int:
     """Number of 50 %-overlapping segments Welch averages."""
     step = nperseg - nperseg // 2

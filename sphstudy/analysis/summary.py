@@ -14,7 +14,7 @@ from .pairing import line_stations, top_bottom_pairs
 from .pod import snapshot_pod
 from .profiles import velocity_profiles
 from .schema import load_probes, sampling_interval_s
-from .spectra import cross_spectrum
+from .spectra import cross_spectrum, segment_for_share
 from .support import (
     MIN_PERIODS,
     MIN_SAMPLES,
@@ -117,7 +117,7 @@ def analyze(
         notes.append(f"no spectral analysis: {reason}")
         return json_ready(_nothing_resolved(result, notes, reason if pairs else None))
     if segments_per_record is not None:
-        spectral["nperseg"] = max(dataset.sizes["time"] // segments_per_record, 2)
+        spectral["nperseg"] = segment_for_share(dataset.sizes["time"], segments_per_record)
     try:
         stations = line_stations(dataset)
     except ValueError as exc:
@@ -199,7 +199,7 @@ def analyze(
         # nperseg counts probe samples, not frames: the image spectra keep their default, unless the
         # segment is given as a share of the record, which applies to the frames as well.
         frames = dataset.sizes["frame"]
-        pod_nperseg = max(frames // segments_per_record, 2) if segments_per_record is not None and frames >= 2 else None
+        pod_nperseg = segment_for_share(frames, segments_per_record) if segments_per_record is not None and frames >= 2 else None
         pod = snapshot_pod(dataset, nperseg=pod_nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
         result.update(
             pod_f_hz=float(pod["peak_frequency"].values[0]),
