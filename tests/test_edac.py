@@ -98,19 +98,9 @@ def test_taylor_green_without_the_burst():
     assert abs(r.extra["decay_rate_error"]) < 0.03
 
 
-def test_resumed_edac_run_repeats_the_uninterrupted_one():
-    sim = jittered_box(Numerics(edac=0.5, pressure_gradient="difference", shifting=8.0))
-    for _ in range(10):
-        sim.step()
-    state = sim.state()
-    for _ in range(20):
-        sim.step()
-    resumed = Simulation(sim.scene, threads=1, state=state)
-    for _ in range(20):
-        resumed.step()
-    a, b = np.argsort(sim.ids), np.argsort(resumed.ids)
-    np.testing.assert_array_equal(sim.pressure[a], resumed.pressure[b])
-    np.testing.assert_array_equal(sim.positions[a], resumed.positions[b])
+def test_resumed_edac_run_repeats_the_uninterrupted_one(assert_resume_repeats):
+    # The evolved pressure is state: a resumed run must not restart it from the density.
+    assert_resume_repeats(jittered_box(Numerics(edac=0.5, pressure_gradient="difference", shifting=8.0)))
 
 
 def test_difference_form_is_blind_to_a_uniform_pressure():

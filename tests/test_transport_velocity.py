@@ -106,19 +106,9 @@ def test_off_means_no_push():
     assert not np.any(np.asarray(sim._solver.transport_acc))
 
 
-def test_resumed_run_repeats_the_uninterrupted_one():
-    sim = disordered_box(1.0, velocity=0.3)
-    for _ in range(10):
-        sim.step()
-    state = sim.state()
-    for _ in range(20):
-        sim.step()
-    resumed = Simulation(sim.scene, threads=1, state=state)
-    for _ in range(20):
-        resumed.step()
-    order, order_r = np.argsort(sim.ids), np.argsort(resumed.ids)
-    np.testing.assert_array_equal(sim.positions[order], resumed.positions[order_r])
-    np.testing.assert_array_equal(sim.velocities[order], resumed.velocities[order_r])
+def test_resumed_run_repeats_the_uninterrupted_one(assert_resume_repeats):
+    # The push a_b of the last evaluation is state: the next drift uses it.
+    assert_resume_repeats(disordered_box(1.0, velocity=0.3))
 
 
 def test_factor_out_of_range_is_refused():
