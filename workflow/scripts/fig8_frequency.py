@@ -18,8 +18,10 @@ WAVE_KEYS = COLUMNS[-4:]
 
 
 def linear_fit(mdot: list[float], frequency: list[float]) -> tuple[float, float] | None:
-    """(slope, intercept) of the least-squares line, or None with fewer than two distinct flows."""
-    if len(set(mdot)) < 2:
+    """(slope, intercept) of the least-squares line, or None with fewer than three distinct flows:
+    a line through two points has no residual to judge it by (and drawn over a series it
+    extrapolates to whatever the two give, negative frequencies included)."""
+    if len(set(mdot)) < 3:
         return None
     slope, intercept = np.polyfit(mdot, frequency, 1)
     return float(slope), float(intercept)
@@ -72,7 +74,7 @@ def plot(rows: list[dict], panels: dict[str, list[str]], path: str, preset: str)
         slope, intercept = mine[0]["fit_slope_hz_per_kg_h"], mine[0]["fit_intercept_hz"]
         if slope is not None:
             mdot = np.linspace(min(r["mdot_gas_kg_h"] for r in mine) - 0.5, max(r["mdot_gas_kg_h"] for r in mine) + 0.5)
-            ax.plot(mdot, slope * mdot + intercept, "--", label=f"f = {slope:.3g} mdot + {intercept:.3g}")
+            ax.plot(mdot, slope * mdot + intercept, "--", label=f"f = {slope:.3g} mdot {intercept:+.3g} (Hz, kg/h)")
         if measured:
             ax.legend(fontsize="small")
     plot_wave(axes[-1], [r for r in rows if r["panel"] == next(iter(panels), None)], next(iter(panels), ""))
