@@ -105,7 +105,7 @@ def cross_spectrum(
         ``f_peak_hz``, ``f_resolution_hz``, ``phase_rad`` (at the peak, in
         (-pi, pi]), ``phase_uncertainty_rad``, ``coherence_at_peak``,
         ``nperseg``, ``n_segments`` (Welch, overlapped), ``n_independent``
-        (record / segment).
+        (record / segment), ``peak_over_next`` (:func:`peak_over_next`).
     """
     a_values, fs_a = _signal_values(a, fs_hz)
     b_values, fs_b = _signal_values(b, fs_hz)
@@ -135,7 +135,24 @@ def cross_spectrum(
     )
     peak = peak_index(frequency, np.abs(csd), f_min_hz, f_max_hz)
     spectrum.attrs.update(_values_at(spectrum, peak))
+    spectrum.attrs["peak_over_next"] = peak_over_next(frequency, np.abs(csd), peak, f_min_hz, f_max_hz)
     return spectrum
+
+
+def peak_over_next(frequency: np.ndarray, magnitude: np.ndarray, peak: int, f_min_hz=None, f_max_hz=None) -> float:
+    """The peak's magnitude over the largest one in the band more than one bin away from it: how
+    distinct the peak is (1.1 means another frequency is nearly as strong; a broadband spectrum
+    gives values near 1). NaN when the band holds nothing beyond the peak's neighbours."""
+    band = frequency > 0
+    if f_min_hz is not None:
+        band &= frequency >= f_min_hz
+    if f_max_hz is not None:
+        band &= frequency <= f_max_hz
+    band &= np.abs(np.arange(frequency.size) - peak) >= 2
+    if not band.any():
+        return math.nan
+    other = float(np.max(magnitude[band]))
+    return float(magnitude[peak] / other) if other > 0 else math.inf
 
 
 def peak_index(frequency: np.ndarray, magnitude: np.ndarray, f_min_hz=None, f_max_hz=None) -> int:

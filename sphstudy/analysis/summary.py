@@ -129,6 +129,7 @@ def analyze(
     result.update(
         f_peak_hz=spectrum.attrs["f_peak_hz"],
         f_resolution_hz=spectrum.attrs["f_resolution_hz"],
+        f_peak_over_next=spectrum.attrs["peak_over_next"],
         phase_rad=spectrum.attrs["phase_rad"],
         phase_uncertainty_rad=spectrum.attrs["phase_uncertainty_rad"],
         coherence=spectrum.attrs["coherence_at_peak"],
@@ -233,8 +234,8 @@ def analyze(
 def _nothing_resolved(result: dict, notes: list[str], reason: str | None) -> dict:
     """``result`` with every spectral, wave, POD, core-length and profile quantity None (too little record)."""
     verdict = "undetermined" if reason is not None else None
-    keys = ("f_peak_hz", "f_resolution_hz", "phase_rad", "phase_uncertainty_rad", "coherence", "reference_probes",
-            "mode_symmetric_share", "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s",
+    keys = ("f_peak_hz", "f_resolution_hz", "f_peak_over_next", "phase_rad", "phase_uncertainty_rad", "coherence",
+            "reference_probes", "mode_symmetric_share", "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s",
             "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "wave_station_x_m",
             "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
             "pod_energy_fraction", *CORE_LENGTH_KEYS, "profiles")
