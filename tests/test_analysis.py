@@ -131,7 +131,7 @@ def test_band_limits_select_the_harmonic():
 def test_peak_over_next_is_the_power_ratio_of_two_tones():
     """Two tones on exact bins of one Hann-windowed FFT leak only into their neighbouring bins:
     the peak over the next beyond them is the power ratio, (2 / 1)^2 = 4. White noise has no
-    peak: 1.14-1.56 over seeds 0-4 (1.14 for the seed used)."""
+    peak: 1.10 for the seed used, 1.14-1.56 for seeds 0-4."""
     n, fs = 400, 20_000.0
     t = np.arange(n) / fs
     tones = 2.0 * np.sin(2 * np.pi * 25 * fs / n * t) + np.sin(2 * np.pi * 60 * fs / n * t)
