@@ -19,7 +19,8 @@ from sphstudy.cases.table import CASES, NOZZLES
 TABLE3_SPELLING = {"pulsating": "Puls.", "flapping": "Flap.", "Puls./Flap.": "Puls./Flap."}
 
 SPECTRAL_KEYS = (
-    "f_peak_hz", "f_resolution_hz", "phase_rad", "coherence", "symmetry", "mode", "mode_symmetric_share",
+    "f_peak_hz", "f_resolution_hz", "f_peak_over_next", "phase_rad", "coherence", "symmetry", "mode",
+    "mode_symmetric_share",
     "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s", "wave_speed_uncertainty_m_s",
     "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m",
     "core_length_median_m", "core_length_p10_m", "core_length_p90_m", "core_length_median_D_l",
@@ -31,7 +32,7 @@ RUN_ATTRIBUTES = ("dx_m", "t_end_s", "wall_time_s", "steps", "n_particles")
 SUPPORT_KEYS = ("start_up_s", "analysed_length_s", "peak_resolved", "undetermined_reason")
 #: What follows from the peak frequency, nulled with it when the peak is not resolved (not more
 #: than MIN_PEAK_BINS resolution steps above 0 Hz: the "peak" is then the record length).
-FROM_THE_PEAK = ("f_peak_hz", "phase_rad", "coherence", "wave_speed_m_s",
+FROM_THE_PEAK = ("f_peak_hz", "f_peak_over_next", "phase_rad", "coherence", "wave_speed_m_s",
                  "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m")
 
 
