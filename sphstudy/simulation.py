@@ -192,6 +192,20 @@ class Simulation:
         m = np.array(self._solver.mass_lost)
         return m if m.size else np.zeros(len(self.scene.phases))
 
+    def force_on_walls(self, body: np.ndarray) -> dict[str, np.ndarray]:
+        """Force per unit depth [N/m] that the fluid exerts on the wall particles flagged by the
+        boolean (n,) array ``body`` (a cylinder, a plate), from the last step's pressures and
+        ghost velocities: ``pressure`` and ``viscous`` (each (2,): x, y) and their ``total``."""
+        flags = np.asarray(body)
+        if flags.shape != (self.n_particles,):
+            raise ValueError(f"force_on_walls: body has shape {flags.shape}; it must flag each of the "
+                             f"{self.n_particles} particles, shape ({self.n_particles},)")
+        walls = (self.kind == KIND_CODES["wall"]) | (self.kind == KIND_CODES["slip_wall"])
+        if np.any(flags & ~walls):
+            raise ValueError("force_on_walls: body flags particles that are not wall particles")
+        f = np.array(self._solver.force_on_walls(flags.astype(np.uint8)))
+        return {"pressure": f[:2], "viscous": f[2:], "total": f[:2] + f[2:]}
+
     def fluid_mass_by_phase(self) -> np.ndarray:
         """Fluid mass per unit depth now, per phase [kg/m]."""
         return np.array(self._solver.fluid_mass_by_phase())

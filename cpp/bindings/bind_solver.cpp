@@ -275,6 +275,15 @@ void bind_solver(py::module_& m) {
              return a;
            }, py::arg("points").noconvert(), py::arg("liquid_phase"),
            "(m, 4) Shepard-interpolated weight, liquid fraction, u, v at (m, 2) points (a new array).")
+      .def("force_on_walls", [](Solver& s, py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> body) {
+             if (body.ndim() != 1 || body.shape(0) != s.particles().size())
+               throw py::value_error("body must be a flag per particle, shape (" +
+                                     std::to_string(s.particles().size()) + ",)");
+             std::vector<std::uint8_t> flags(body.data(), body.data() + body.size());
+             py::gil_scoped_release release;
+             return s.force_on_walls(flags);
+           }, py::arg("body"),
+           "(F_px, F_py, F_vx, F_vy) [N/m]: the pressure and viscous force of the fluid on the flagged wall particles.")
       .def_property_readonly("mass_in", &Solver::mass_in, "Mass that entered per phase [kg/m].")
       .def_property_readonly("mass_out", &Solver::mass_out, "Mass that left per phase [kg/m].")
       .def_property_readonly("mass_lost", &Solver::mass_lost, "Mass of fluid that escaped the domain per phase [kg/m].")

@@ -11,6 +11,7 @@
 #include "sphcore/fluid_passes.hpp"
 #include "sphcore/sampling.hpp"
 #include "sphcore/terms/edac_pressure.hpp"
+#include "sphcore/wall_force.hpp"
 #include "sphcore/terms/transport_velocity.hpp"
 
 namespace sphcore {
@@ -544,6 +545,23 @@ std::vector<Real> Solver::sample(const std::vector<Real>& points, int liquid_pha
     sample_points(ps_, grid_, params_.domain, k, points, liquid_phase, 1e-6, sample_out_);
   });
   return sample_out_;
+}
+
+std::array<Real, 4> Solver::force_on_walls(const std::vector<std::uint8_t>& body) {
+  if (body.size() != static_cast<std::size_t>(ps_.size()))
+    throw std::invalid_argument("body must hold one flag per particle");
+  if (!initialized_) initialize();
+  std::array<Real, 4> f{};
+  with_kernel(params_, [&](const auto& k) {
+    const Real eta = params_.eta_over_h * k.h;
+    const Real sign = params_.pressure_difference ? -1.0 : 1.0;
+    if (params_.viscosity == ViscosityKind::Macia2011)
+      f = force_on_walls_of(ps_, nl_, params_.domain, k, MaciaViscosity{params_.viscous_K}, phases_, eta * eta, sign,
+                            ghost_vel_, body);
+    else
+      f = force_on_walls_of(ps_, nl_, params_.domain, k, MorrisViscosity{}, phases_, eta * eta, sign, ghost_vel_, body);
+  });
+  return f;
 }
 
 std::vector<Real> Solver::fluid_mass_by_phase() const {

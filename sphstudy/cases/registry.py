@@ -25,6 +25,7 @@ VALIDATION_CASES = {
     "open_channel": ("open_channel", 20, "particles across the channel height"),
     "mixing_layer": ("mixing_layer", 10, "particles across the layer's thickness delta"),
     "sound_wave": ("sound_wave", 40, "particles per wavelength"),
+    "cylinder": ("cylinder", 10, "particles across the cylinder's diameter"),
 }
 
 

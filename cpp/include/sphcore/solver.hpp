@@ -2,6 +2,7 @@
 // parameters; advances with a kick-drift-kick (velocity Verlet) integrator and an adaptive
 // time step. Two solvers in one process are independent (no global state).
 #pragma once
+#include <array>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -142,6 +143,10 @@ class Solver {
   std::vector<Real> sample(const std::vector<Real>& points, int liquid_phase);
   // Mass per unit depth [kg/m] that entered through the inflow buffers and left through the
   // outlet, and that the fluid holds now, per phase.
+  // Force per unit depth [N/m] that the fluid exerts on the wall particles flagged in `body`
+  // (one flag per particle, in the current order): {pressure x, y, viscous x, y}, from the
+  // last evaluation (wall_force.hpp).
+  std::array<Real, 4> force_on_walls(const std::vector<std::uint8_t>& body);
   const std::vector<Real>& mass_in() const { return mass_.in; }
   const std::vector<Real>& mass_out() const { return mass_.out; }
   const std::vector<Real>& mass_lost() const { return mass_.lost; }

@@ -1,0 +1,61 @@
+// The force that the fluid exerts on a set of wall particles (a body: a cylinder, a plate),
+// per unit depth [N/m], split into its pressure and viscous parts.
+//
+// It is the reaction of the wall pairs of the force pass (fluid_passes.hpp): fluid particle a
+// feels from wall particle b the force V_a f_ab, with f_ab the pair's share of Eq. 7, the
+// wall's extrapolated pressure and, on a no-slip wall, its ghost velocity (Adami et al. 2012);
+// the body feels -V_a f_ab. So the force is the momentum the scheme actually exchanges with the
+// body, not a surface integral reconstructed afterwards, and it uses the last evaluation's
+// pressures and ghost velocities (call after a step). A diagnostic, called at sample times: a
+// plain loop, no vector lanes, no cost to the step.
+#pragma once
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+#include "domain.hpp"
+#include "eos.hpp"
+#include "neighbor_search.hpp"
+#include "particles.hpp"
+#include "terms/pressure_gradient.hpp"
+
+namespace sphcore {
+
+// body[b] != 0 marks the wall particles of the body. Returns {F_px, F_py, F_vx, F_vy}.
+template <class Kernel, class Viscosity>
+std::array<Real, 4> force_on_walls_of(const Particles& ps, const NeighborList& nl, const Domain& dom,
+                                      const Kernel& kernel, const Viscosity& viscosity,
+                                      const std::vector<Phase>& phases, Real eta2, Real own_pressure_sign,
+                                      const std::vector<Real>& ghost_vel, const std::vector<std::uint8_t>& body) {
+  const PeriodicWrap wrap(dom);
+  const Real support = kernel.support;
+  Real px = 0, py = 0, vx = 0, vy = 0;
+  constexpr auto slip_wall = static_cast<std::int32_t>(Kind::SlipWall);
+  for (Index a = 0; a < ps.size(); ++a) {
+    if (!ps.is_fluid(a)) continue;
+    const Real pa_pair = ps.p[a] * own_pressure_sign;
+    const Real mua = phases[ps.phase[a]].mu;
+    Real fpx = 0, fpy = 0, fvx = 0, fvy = 0;
+    const Index* nb = nl.begin(a);
+    for (Index k = 0; k < nl.count(a); ++k) {
+      const Index b = nb[k];
+      if (!body[b]) continue;
+      Real dx = ps.pos[2 * a] - ps.pos[2 * b], dy = ps.pos[2 * a + 1] - ps.pos[2 * b + 1];
+      wrap(dx, dy);
+      const Real r = std::sqrt(dx * dx + dy * dy);
+      if (!(r < support)) continue;
+      const Real dW_r = kernel.dW_over_r(r);
+      terms::pressure_gradient(ps.vol[b], pa_pair, ps.p[b], dW_r, dx, dy, fpx, fpy);
+      const Real Vb_visc = ps.kind[b] == slip_wall ? 0.0 : ps.vol[b];
+      viscosity(Vb_visc, mua, eta2, dW_r, dx, dy, ps.vel[2 * a] - ghost_vel[2 * b],
+                ps.vel[2 * a + 1] - ghost_vel[2 * b + 1], fvx, fvy);
+    }
+    px -= ps.vol[a] * fpx;
+    py -= ps.vol[a] * fpy;
+    vx -= ps.vol[a] * fvx;
+    vy -= ps.vol[a] * fvy;
+  }
+  return {px, py, vx, vy};
+}
+
+}  // namespace sphcore

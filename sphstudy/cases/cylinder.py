@@ -1,0 +1,184 @@
+"""`cylinder`: the confined cylinder of Schaefer & Turek 1996, case 2D-1 (steady, Re = 20).
+
+A channel of height H = 0.41 m with no-slip walls; a cylinder of diameter D = 0.1 m centred at
+(0.2, 0.2) m, 0.01 m below the channel's middle; the parabolic inflow
+u = 4 U_m y (H - y) / H^2, U_m = 0.3 m/s; rho = 1 kg/m^3, nu = 1e-3 m^2/s, so that
+Re = U_mean D / nu = 20 with U_mean = 2 U_m / 3. The benchmark's answers (DFG benchmark, the
+ranges its best solutions give): drag coefficient C_D = 2 F_x / (rho U_mean^2 D) in
+[5.57, 5.59], lift coefficient C_L in [0.0104, 0.0110], recirculation length
+L_a = x_r - 0.25 m in [0.0842, 0.0852], x_r the point behind the cylinder on y = 0.2 m where
+the axial velocity turns positive again.
+
+What differs from the benchmark, and why:
+* The channel ends at x = 1.0 m (the benchmark's 2.2 m) at the non-reflecting outlet: the
+  pressure disturbance of the cylinder decays along a channel as exp(-pi x / H), to 3e-3 of
+  itself 0.75 m downstream, so the shorter channel changes the drag by less than that, at
+  45 % of the particles.
+* The fluid is weakly compressible, c = 10 U_m (Mach 0.1 on U_m): density varies by about
+  Ma^2 / 2, 0.5 %, and the drag by the same order.
+* The fluid starts at rest and the inflow ramps up over RAMP_TIME along half a cosine (the
+  atomizer's `ramp_factor`): started with the profile everywhere, the fluid behind the
+  cylinder moves off the wall at 0.3 m/s and the run blew up at n = 20 within 0.11 s. The
+  coefficients are means over the second half of the run, when the drag has settled (the
+  record says how well).
+
+The force on the cylinder is the momentum the scheme exchanges with its wall particles
+(`Simulation.force_on_walls`), the pressure and viscous parts reported apart. n counts
+particles across D.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..atomizer.schemes import ramp_factor
+from ..config import KIND_CODES, InflowSpec, Numerics, OpenBoundaries, OutletSpec, Phase, Scene
+from ..geometry import lattice, particle_block, stack_blocks, wall_layers
+from ..simulation import Simulation
+from .validation_result import ValidationResult
+
+REFERENCE = ("Schaefer & Turek 1996 (DFG benchmark 2D-1, Re = 20): C_D 5.57-5.59, C_L 0.0104-0.0110, "
+             "recirculation length 0.0842-0.0852 m")
+CD_REFERENCE, CL_REFERENCE, LA_REFERENCE = 5.58, 0.0107, 0.0847
+H, D = 0.41, 0.1
+CENTRE = (0.2, 0.2)
+LENGTH = 1.0  # channel length [m] (the benchmark's 2.2 m; see the docstring)
+U_MAX = 0.3
+U_MEAN = 2.0 * U_MAX / 3.0
+RHO0, NU = 1.0, 1e-3
+MU = RHO0 * NU
+C = 10.0 * U_MAX
+#: A quarter of rho U_m^2, as in open_channel: the background pressure's term times the lattice's
+#: residue acts on the body too, and p_back D is of the size of the drag itself.
+P_BACK = 0.25 * RHO0 * U_MAX**2
+RAMP_TIME = 1.0  # [s]: three acoustic crossings of the channel's length, L / c = 0.33 s
+T_END = 6.0  # [s]: 12 convective times D / U_mean; the drag's settling is measured (`run`)
+#: Morris' viscous operator: on the Taylor-Green vortex the paper's Eq. 7 decays 16-17 % too fast
+#: on a deformed lattice (README, Validation), and at Re = 20 the drag is mostly viscous.
+DEFAULT_NUMERICS = Numerics(viscosity="morris1997", shifting=2.0)
+#: Force samples over the run, one every 0.01 s at T_END (about 14 steps at n = 10).
+SAMPLES = 600
+
+
+def inflow_profile(y: np.ndarray) -> np.ndarray:
+    """Schaefer & Turek's parabolic inflow u(y) [m/s]."""
+    return 4.0 * U_MAX * y * (H - y) / H**2
+
+
+def build_scene(n: int = 10, numerics: Numerics | None = None, c: float = C) -> Scene:
+    """The scene at n particles across D, with the fluid's sound speed c [m/s]."""
+    numerics = numerics or DEFAULT_NUMERICS
+    dx = D / n
+    layers = wall_layers(numerics.support_over_dx)
+    buffer_len = (layers + 1) * dx
+    R = 0.5 * D
+    pts = lattice(0.0, LENGTH, 0.0, H, dx)
+    r = np.hypot(pts[:, 0] - CENTRE[0], pts[:, 1] - CENTRE[1])
+    fluid_pts = pts[r >= R]
+    fluid = particle_block(fluid_pts, KIND_CODES["fluid"], RHO0)
+    # The cylinder: rings dx apart inside its surface, each with its own spacing close to dx, so
+    # that the wall's surface is a circle rather than the lattice's staircase.
+    rings = []
+    for k in range(layers):
+        rk = R - (k + 0.5) * dx
+        m = max(int(round(2.0 * math.pi * rk / dx)), 3)
+        phi = (np.arange(m) + 0.5 * (k % 2)) * 2.0 * math.pi / m
+        rings.append(np.column_stack([CENTRE[0] + rk * np.cos(phi), CENTRE[1] + rk * np.sin(phi)]))
+    cylinder = particle_block(np.concatenate(rings), KIND_CODES["wall"], RHO0)
+    inflow_pts = lattice(-buffer_len, 0.0, 0.0, H, dx)
+    inflow = particle_block(inflow_pts, KIND_CODES["inflow"], RHO0)
+    outflow_pts = lattice(LENGTH, LENGTH + buffer_len, 0.0, H, dx)
+    outflow = particle_block(outflow_pts, KIND_CODES["outflow"], RHO0)
+    x0, x1 = -buffer_len - layers * dx, LENGTH + buffer_len + layers * dx
+    walls = [particle_block(lattice(x0, x1, -layers * dx, 0.0, dx), KIND_CODES["wall"], RHO0),
+             particle_block(lattice(x0, x1, H, H + layers * dx, dx), KIND_CODES["wall"], RHO0)]
+    parts = stack_blocks([fluid, cylinder, inflow, outflow, *walls])
+    margin = 2 * numerics.support_over_dx * dx
+    boundaries = OpenBoundaries(
+        inflows=(InflowSpec(0, (0.0, 0.0), (1.0, 0.0), buffer_len),),
+        outlet=OutletSpec((LENGTH, 0.0), (1.0, 0.0), buffer_len, characteristic=True, relax_time=2 * LENGTH / c))
+    return Scene(
+        name="cylinder", dx=dx, domain_lo=(x0 - margin, -layers * dx - margin),
+        domain_hi=(x1 + margin, H + layers * dx + margin),
+        phases=(Phase("fluid", rho0=RHO0, c=c, mu=MU, gamma=7.0),),
+        positions=parts["positions"], velocities=parts["velocities"], phase=parts["phase"],
+        kind=parts["kind"], density=parts["density"], wall_velocity=parts["wall_velocity"],
+        p_back=P_BACK, numerics=numerics, open_boundaries=boundaries)
+
+
+def cylinder_particles(sim: Simulation) -> np.ndarray:
+    """The cylinder's wall particles (flags in the current particle order)."""
+    r = np.hypot(sim.positions[:, 0] - CENTRE[0], sim.positions[:, 1] - CENTRE[1])
+    return (sim.kind == KIND_CODES["wall"]) & (r < 0.5 * D)
+
+
+def axis_points(dx: float) -> np.ndarray:
+    """Points on the line y = 0.2 m from just behind the cylinder to 3 D beyond, a tenth of dx apart."""
+    x_rear = CENTRE[0] + 0.5 * D
+    xs = np.arange(x_rear + 0.25 * dx, x_rear + 3.0 * D, 0.1 * dx)
+    return np.column_stack([xs, np.full_like(xs, CENTRE[1])])
+
+
+def recirculation_length(xs: np.ndarray, u: np.ndarray) -> float:
+    """x_r - 0.25 m: where u(x) on the line behind the cylinder turns positive [m] (linear
+    interpolation between samples; 0 if u is never negative there)."""
+    turn = np.nonzero((u[:-1] < 0.0) & (u[1:] >= 0.0))[0]
+    if turn.size == 0:
+        return 0.0
+    k = turn[0]
+    x_r = xs[k] - u[k] * (xs[k + 1] - xs[k]) / (u[k + 1] - u[k])
+    return float(x_r - (CENTRE[0] + 0.5 * D))
+
+
+def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
+        t_end: float = T_END, c: float = C) -> ValidationResult:
+    t0 = time.perf_counter()
+    scene = build_scene(n, numerics, c)
+    sim = Simulation(scene, threads=threads)
+    scale = 0.5 * RHO0 * U_MEAN**2 * D
+    times, cd, cl, cd_p = [], [], [], []
+    line = axis_points(scene.dx)
+    u_line = np.zeros(len(line))
+    line_samples = 0
+    for k in range(1, SAMPLES + 1):
+        # The buffer takes the ramped profile at each sample's start (every 0.01 s, 1 % of the ramp).
+        t_next = k * t_end / SAMPLES
+        if sim.time <= RAMP_TIME:
+            buffer = sim.kind == KIND_CODES["inflow"]
+            speed = ramp_factor(0.5 * (sim.time + min(t_next, RAMP_TIME)), RAMP_TIME)
+            wall_vel = sim.wall_velocity
+            wall_vel[buffer, 0] = speed * inflow_profile(sim.positions[buffer, 1])
+        sim.advance_to(t_next)
+        f = sim.force_on_walls(cylinder_particles(sim))
+        times.append(sim.time)
+        cd.append(float(f["total"][0] / scale))
+        cl.append(float(f["total"][1] / scale))
+        cd_p.append(float(f["pressure"][0] / scale))
+        if sim.time > 0.5 * t_end:  # the wake's mean velocity over the averaging window
+            u_line += sim.sample(line)[:, 2]
+            line_samples += 1
+    # The force of one instant carries the particles' acoustic noise (about 10 % of C_D at
+    # n = 10, measured): the coefficients and the wake's velocity (for the recirculation
+    # length) are means over the second half of the run; the coefficients' uncertainty is the
+    # standard error of its five blocks' means, their settling the change from the first block
+    # to the last.
+    window = np.asarray(times) > 0.5 * t_end
+    blocks = {name: np.array([b.mean() for b in np.array_split(np.asarray(v)[window], 5)])
+              for name, v in (("cd", cd), ("cl", cl), ("cd_p", cd_p))}
+    cd_mean, cl_mean = float(blocks["cd"].mean()), float(blocks["cl"].mean())
+    la = recirculation_length(line[:, 0], u_line / max(line_samples, 1))
+    return ValidationResult(
+        name="cylinder", n=n, particles=sim.n_particles, steps=sim.steps, wall_s=time.perf_counter() - t0,
+        metric="|C_D / 5.58 - 1|, C_D the mean over the second half of the run",
+        error=abs(cd_mean / CD_REFERENCE - 1.0), reference=REFERENCE, threads=sim.threads,
+        extra={"drag_coefficient": cd_mean, "drag_coefficient_spread": float(blocks["cd"].std(ddof=1) / math.sqrt(5)),
+               "drag_change_over_window": float(blocks["cd"][-1] - blocks["cd"][0]) / abs(cd_mean),
+               "drag_coefficient_pressure_part": float(blocks["cd_p"].mean()),
+               "drag_noise_rms": float(np.std(np.asarray(cd)[window])),
+               "lift_coefficient": cl_mean, "lift_coefficient_spread": float(blocks["cl"].std(ddof=1) / math.sqrt(5)),
+               "recirculation_length_m": la, "recirculation_length_error": abs(la / LA_REFERENCE - 1.0),
+               "drag_history": {"t_s": times, "c_d": cd, "c_l": cl}, "fluid_particles_end": int(sim.fluid.sum()),
+               "t_end_s": t_end, "mach": U_MAX / c, "reynolds": U_MEAN * D / NU})

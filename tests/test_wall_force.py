@@ -1,0 +1,84 @@
+"""The force of the fluid on a set of wall particles (Simulation.force_on_walls), checked against
+forces known without it: the hydrostatic pressure on a tank's floor and lid, the weight of the
+fluid, and the body force that a steady channel flow's wall shear must carry; then the drag of
+Schaefer & Turek's confined cylinder (the `cylinder` validation case)."""
+
+import numpy as np
+import pytest
+
+from sphstudy import Simulation
+from sphstudy.cases import channel, cylinder, hydrostatic, poiseuille
+from sphstudy.config import KIND_CODES
+
+
+@pytest.fixture(scope="module")
+def tank():
+    sim = Simulation(hydrostatic.build_scene(10), threads=1)
+    sim.advance_to(hydrostatic.T_END)
+    return sim
+
+
+def test_the_floor_carries_the_hydrostatic_pressure(tank):
+    width = hydrostatic.tank_width(10)
+    y = tank.positions[:, 1]
+    wall = tank.kind == KIND_CODES["wall"]
+    floor = tank.force_on_walls(wall & (y < 0.0))
+    p_floor = hydrostatic.exact_pressure(np.array([0.0]))[0]
+    # Measured 0.02 % below p(0) W: the settled column is hydrostatic to its RMS error (0.1 %).
+    assert floor["total"][1] == pytest.approx(-p_floor * width, rel=2e-3)
+    # The lid holds the column at p_back = P_TOP: measured 0.6 % low at n = 10.
+    lid = tank.force_on_walls(wall & (y > hydrostatic.H))
+    assert lid["total"][1] == pytest.approx(hydrostatic.P_TOP * width, rel=1e-2)
+    # At rest the viscous part is the residue of the settled flow: below 1e-6 of the floor's.
+    assert np.all(np.abs(floor["viscous"]) < 1e-6 * abs(floor["total"][1]))
+
+
+def test_all_walls_together_carry_the_weight(tank):
+    """At rest the walls hold the fluid up: their force is its weight M g, mass from the particles."""
+    walls = tank.force_on_walls(tank.kind == KIND_CODES["wall"])
+    weight = tank.fluid_mass_by_phase().sum() * hydrostatic.G
+    # Measured to 4e-6, in x and y: the column's residual accelerations after 2 s of settling.
+    assert walls["total"][1] == pytest.approx(-weight, rel=3e-5)
+    assert abs(walls["total"][0]) < 3e-5 * weight
+
+
+def test_the_wall_shear_carries_the_body_force_of_a_steady_channel():
+    sim = Simulation(poiseuille.build_scene(10), threads=1)
+    sim.advance_to(2.0)  # 2 s: the slowest start-up mode has decayed to e^-20 (poiseuille.TIMES)
+    f = sim.force_on_walls(sim.kind == KIND_CODES["wall"])
+    drive = sim.fluid_mass_by_phase().sum() * channel.F_BODY
+    # Measured 0.14 % below M F: the fluid's mean acceleration is not quite zero at n = 10.
+    assert f["viscous"][0] == pytest.approx(drive, rel=5e-3)
+    assert abs(f["pressure"][0]) < 1e-5 * drive  # a uniform channel: no pressure drag
+
+
+def test_the_body_is_checked(tank):
+    with pytest.raises(ValueError, match="shape"):
+        tank.force_on_walls(np.ones(3, dtype=bool))
+    with pytest.raises(ValueError, match="not wall particles"):
+        tank.force_on_walls(tank.kind == KIND_CODES["fluid"])
+
+
+def test_the_recirculation_length_is_where_the_wake_turns():
+    """On a made-up wake u = (x - x_r)(x + 1), negative up to x_r, the crossing is found between
+    samples to the interpolation's accuracy."""
+    x_rear = cylinder.CENTRE[0] + 0.5 * cylinder.D
+    line = cylinder.axis_points(cylinder.D / 10)
+    x = line[:, 0]
+    x_r = x_rear + 0.0847
+    u = (x - x_r) * (x + 1.0)
+    assert cylinder.recirculation_length(x, u) == pytest.approx(0.0847, abs=1e-6)
+    assert cylinder.recirculation_length(x, np.abs(u)) == 0.0  # no reversed flow: no bubble
+
+
+def test_the_confined_cylinder_drag_at_a_coarse_resolution():
+    """Schaefer & Turek's 2D-1 at 8 particles across D, 4 s (the ramp and 3 s of flow)."""
+    r = cylinder.run(n=8, threads=1, t_end=4.0)
+    cd = r.extra["drag_coefficient"]
+    # Measured 5.72, 2.4 % above the benchmark's 5.58 (the same offset as at n = 20 over 6 s,
+    # README: the confined cylinder), with a standard error of 1.0 % from the particles'
+    # acoustic noise: the tolerance is the offset plus two standard errors.
+    assert cd == pytest.approx(cylinder.CD_REFERENCE, rel=0.045)
+    # Most of the drag at Re = 20 is pressure drag (the benchmark's own split is not quoted;
+    # measured 65 % here at n = 10-20): both parts must be there.
+    assert 0.5 < r.extra["drag_coefficient_pressure_part"] / cd < 0.8
