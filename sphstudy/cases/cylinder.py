@@ -35,9 +35,10 @@ import time
 import numpy as np
 
 from ..atomizer.schemes import ramp_factor
-from ..config import KIND_CODES, InflowSpec, Numerics, OpenBoundaries, OutletSpec, Phase, Scene
-from ..geometry import lattice, particle_block, stack_blocks, wall_layers
+from ..config import KIND_CODES, Numerics, Phase, Scene
+from ..geometry import lattice, particle_block, wall_layers
 from ..simulation import Simulation
+from .open_channel import channel_with_open_ends
 from .validation_result import ValidationResult
 
 REFERENCE = ("Schaefer & Turek 1996 (DFG benchmark 2D-1, Re = 20): C_D 5.57-5.59, C_L 0.0104-0.0110, "
@@ -68,17 +69,16 @@ def inflow_profile(y: np.ndarray) -> np.ndarray:
     return 4.0 * U_MAX * y * (H - y) / H**2
 
 
-def build_scene(n: int = 10, numerics: Numerics | None = None, c: float = C) -> Scene:
-    """The scene at n particles across D, with the fluid's sound speed c [m/s]."""
+def build_scene(n: int = 10, numerics: Numerics | None = None, c: float = C, p_back: float = P_BACK) -> Scene:
+    """The scene at n particles across D, with the fluid's sound speed c [m/s] and background
+    pressure p_back [Pa]."""
     numerics = numerics or DEFAULT_NUMERICS
     dx = D / n
     layers = wall_layers(numerics.support_over_dx)
-    buffer_len = (layers + 1) * dx
     R = 0.5 * D
     pts = lattice(0.0, LENGTH, 0.0, H, dx)
     r = np.hypot(pts[:, 0] - CENTRE[0], pts[:, 1] - CENTRE[1])
-    fluid_pts = pts[r >= R]
-    fluid = particle_block(fluid_pts, KIND_CODES["fluid"], RHO0)
+    fluid = particle_block(pts[r >= R], KIND_CODES["fluid"], RHO0)
     # The cylinder: rings dx apart inside its surface, each with its own spacing close to dx, so
     # that the wall's surface is a circle rather than the lattice's staircase.
     rings = []
@@ -88,25 +88,9 @@ def build_scene(n: int = 10, numerics: Numerics | None = None, c: float = C) -> 
         phi = (np.arange(m) + 0.5 * (k % 2)) * 2.0 * math.pi / m
         rings.append(np.column_stack([CENTRE[0] + rk * np.cos(phi), CENTRE[1] + rk * np.sin(phi)]))
     cylinder = particle_block(np.concatenate(rings), KIND_CODES["wall"], RHO0)
-    inflow_pts = lattice(-buffer_len, 0.0, 0.0, H, dx)
-    inflow = particle_block(inflow_pts, KIND_CODES["inflow"], RHO0)
-    outflow_pts = lattice(LENGTH, LENGTH + buffer_len, 0.0, H, dx)
-    outflow = particle_block(outflow_pts, KIND_CODES["outflow"], RHO0)
-    x0, x1 = -buffer_len - layers * dx, LENGTH + buffer_len + layers * dx
-    walls = [particle_block(lattice(x0, x1, -layers * dx, 0.0, dx), KIND_CODES["wall"], RHO0),
-             particle_block(lattice(x0, x1, H, H + layers * dx, dx), KIND_CODES["wall"], RHO0)]
-    parts = stack_blocks([fluid, cylinder, inflow, outflow, *walls])
-    margin = 2 * numerics.support_over_dx * dx
-    boundaries = OpenBoundaries(
-        inflows=(InflowSpec(0, (0.0, 0.0), (1.0, 0.0), buffer_len),),
-        outlet=OutletSpec((LENGTH, 0.0), (1.0, 0.0), buffer_len, characteristic=True, relax_time=2 * LENGTH / c))
-    return Scene(
-        name="cylinder", dx=dx, domain_lo=(x0 - margin, -layers * dx - margin),
-        domain_hi=(x1 + margin, H + layers * dx + margin),
-        phases=(Phase("fluid", rho0=RHO0, c=c, mu=MU, gamma=7.0),),
-        positions=parts["positions"], velocities=parts["velocities"], phase=parts["phase"],
-        kind=parts["kind"], density=parts["density"], wall_velocity=parts["wall_velocity"],
-        p_back=P_BACK, numerics=numerics, open_boundaries=boundaries)
+    # The inflow buffer starts at rest: `run` ramps it up.
+    return channel_with_open_ends("cylinder", dx, LENGTH, H, [fluid, cylinder],
+                                  Phase("fluid", rho0=RHO0, c=c, mu=MU, gamma=7.0), p_back, numerics)
 
 
 def cylinder_particles(sim: Simulation) -> np.ndarray:
@@ -134,9 +118,9 @@ def recirculation_length(xs: np.ndarray, u: np.ndarray) -> float:
 
 
 def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
-        t_end: float = T_END, c: float = C) -> ValidationResult:
+        t_end: float = T_END, c: float = C, p_back: float = P_BACK) -> ValidationResult:
     t0 = time.perf_counter()
-    scene = build_scene(n, numerics, c)
+    scene = build_scene(n, numerics, c, p_back)
     sim = Simulation(scene, threads=threads)
     scale = 0.5 * RHO0 * U_MEAN**2 * D
     times, cd, cl, cd_p = [], [], [], []
@@ -181,4 +165,4 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
                "lift_coefficient": cl_mean, "lift_coefficient_spread": float(blocks["cl"].std(ddof=1) / math.sqrt(5)),
                "recirculation_length_m": la, "recirculation_length_error": abs(la / LA_REFERENCE - 1.0),
                "drag_history": {"t_s": times, "c_d": cd, "c_l": cl}, "fluid_particles_end": int(sim.fluid.sum()),
-               "t_end_s": t_end, "mach": U_MAX / c, "reynolds": U_MEAN * D / NU})
+               "t_end_s": t_end, "p_back_pa": p_back, "mach": U_MAX / c, "reynolds": U_MEAN * D / NU})

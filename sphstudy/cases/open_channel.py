@@ -60,31 +60,43 @@ def piston_pressure(U: float = U_B) -> float:
     return RHO0 * C**2 * math.expm1(U / C)
 
 
+def channel_with_open_ends(name: str, dx: float, length: float, height: float, interior: list[dict],
+                           phase: Phase, p_back: float, numerics: Numerics, inflow_speed=0.0) -> Scene:
+    """A plane channel 0 <= y <= height between no-slip walls, holding the particle blocks
+    ``interior`` (its fluid, and any body in it) over 0 <= x <= length, with an inflow buffer
+    upstream of x = 0 moving at ``inflow_speed`` [m/s] (a number, or a function of y) and the
+    characteristic outlet at x = length."""
+    layers = wall_layers(numerics.support_over_dx)
+    buffer_len = (layers + 1) * dx
+    inflow_xy = lattice(-buffer_len, 0.0, 0.0, height, dx)
+    u_in = inflow_speed(inflow_xy[:, 1]) if callable(inflow_speed) else np.full(len(inflow_xy), float(inflow_speed))
+    inflow = particle_block(inflow_xy, KIND_CODES["inflow"], phase.rho0)
+    inflow["velocities"][:, 0] = inflow["wall_velocity"][:, 0] = u_in
+    outflow = particle_block(lattice(length, length + buffer_len, 0.0, height, dx), KIND_CODES["outflow"], phase.rho0)
+    x0, x1 = -buffer_len - layers * dx, length + buffer_len + layers * dx
+    walls = [particle_block(lattice(x0, x1, -layers * dx, 0.0, dx), KIND_CODES["wall"], phase.rho0),
+             particle_block(lattice(x0, x1, height, height + layers * dx, dx), KIND_CODES["wall"], phase.rho0)]
+    parts = stack_blocks([*interior, inflow, outflow, *walls])
+    margin = 2 * numerics.support_over_dx * dx
+    boundaries = OpenBoundaries(
+        inflows=(InflowSpec(0, (0.0, 0.0), (1.0, 0.0), buffer_len),),
+        outlet=OutletSpec((length, 0.0), (1.0, 0.0), buffer_len, characteristic=True,
+                          relax_time=2 * length / phase.c))
+    return Scene(
+        name=name, dx=dx, domain_lo=(x0 - margin, -layers * dx - margin),
+        domain_hi=(x1 + margin, height + layers * dx + margin), phases=(phase,),
+        positions=parts["positions"], velocities=parts["velocities"], phase=parts["phase"],
+        kind=parts["kind"], density=parts["density"], wall_velocity=parts["wall_velocity"],
+        p_back=p_back, numerics=numerics, open_boundaries=boundaries)
+
+
 def build_scene(n: int = 20, numerics: Numerics | None = None) -> Scene:
     numerics = numerics or DEFAULT_NUMERICS
     dx = H / n
     L = LENGTH * H
-    layers = wall_layers(numerics.support_over_dx)
-    buffer_len = (layers + 1) * dx
     fluid = particle_block(lattice(0.0, L, 0.0, H, dx), KIND_CODES["fluid"], RHO0)
-    inflow = particle_block(lattice(-buffer_len, 0.0, 0.0, H, dx), KIND_CODES["inflow"], RHO0,
-                            velocity=(U_B, 0.0), wall_velocity=(U_B, 0.0))
-    outflow = particle_block(lattice(L, L + buffer_len, 0.0, H, dx), KIND_CODES["outflow"], RHO0)
-    x0, x1 = -buffer_len - layers * dx, L + buffer_len + layers * dx
-    walls = [particle_block(lattice(x0, x1, -layers * dx, 0.0, dx), KIND_CODES["wall"], RHO0),
-             particle_block(lattice(x0, x1, H, H + layers * dx, dx), KIND_CODES["wall"], RHO0)]
-    parts = stack_blocks([fluid, inflow, outflow, *walls])
-    margin = 2 * numerics.support_over_dx * dx
-    boundaries = OpenBoundaries(
-        inflows=(InflowSpec(0, (0.0, 0.0), (1.0, 0.0), buffer_len),),
-        outlet=OutletSpec((L, 0.0), (1.0, 0.0), buffer_len, characteristic=True, relax_time=2 * L / C))
-    return Scene(
-        name="open_channel", dx=dx, domain_lo=(x0 - margin, -layers * dx - margin),
-        domain_hi=(x1 + margin, H + layers * dx + margin),
-        phases=(Phase("gas", rho0=RHO0, c=C, mu=MU, gamma=1.0),),
-        positions=parts["positions"], velocities=parts["velocities"], phase=parts["phase"],
-        kind=parts["kind"], density=parts["density"], wall_velocity=parts["wall_velocity"],
-        p_back=P_BACK, numerics=numerics, open_boundaries=boundaries)
+    return channel_with_open_ends("open_channel", dx, L, H, [fluid], Phase("gas", rho0=RHO0, c=C, mu=MU, gamma=1.0),
+                                  P_BACK, numerics, inflow_speed=U_B)
 
 
 def section(sim: Simulation, x_lo: float, x_hi: float) -> np.ndarray:
