@@ -4,7 +4,11 @@ pair 2-3), its peak in (0, 2 kHz], and that peak over the band's median and over
 value more than one bin away.  Run from the repository root; needs the (uncommitted) probe files.
 
     python results/dx0.3mm/peak_prominence.py > results/dx0.3mm/peak_prominence.txt
+    python results/dx0.3mm/peak_prominence.py AL1M6 | tail -n +2 >> results/dx0.3mm/peak_prominence.txt
+
+(the second form for a case run later, when the earlier cases' probe files are gone).
 """
+import sys
 import json
 from pathlib import Path
 
@@ -14,7 +18,7 @@ from scipy import signal
 
 STUDY = Path("results/dx0.3mm/study")
 print("case  f_peak[Hz]  peak/median  peak/next(>1 bin away)  next at [Hz]")
-for case in ("PL4", "PL6", "PL8", "AL2M4", "AL2M5", "AL2M6"):
+for case in sys.argv[1:] or ("PL4", "PL6", "PL8", "AL2M4", "AL2M5", "AL2M6"):
     probes = xr.open_dataset(STUDY / case / f"{case}.nc")
     summary = json.loads((STUDY / case / "summary.json").read_text())
     t = probes.time.values
