@@ -195,7 +195,17 @@ class Simulation:
     def force_on_walls(self, body: np.ndarray) -> dict[str, np.ndarray]:
         """Force per unit depth [N/m] that the fluid exerts on the wall particles flagged by the
         boolean (n,) array ``body`` (a cylinder, a plate), from the last step's pressures and
-        ghost velocities: ``pressure`` and ``viscous`` (each (2,): x, y) and their ``total``."""
+        ghost velocities: ``pressure`` and ``viscous`` (each (2,): x, y) and their ``total``.
+
+        It is the reaction of the fluid-wall pair forces, which is the force on the body only if
+        the fluid's own pairs cancel: with ``Numerics.pressure_gradient = "difference"`` they do
+        not (the pair p_b - p_a acts the same way on both particles), and a wall's extrapolated
+        pressure nearly equals its neighbours', so the pressure part would come out near zero
+        (the confined cylinder gave C_D 1.8 instead of 5.6); that case is refused."""
+        if self.scene.numerics.pressure_gradient != "symmetric":
+            raise ValueError("force_on_walls needs Numerics.pressure_gradient = 'symmetric' (this scene has "
+                             f"{self.scene.numerics.pressure_gradient!r}): with p_b - p_a the fluid's own pairs "
+                             "do not cancel, so the wall pairs' reaction is not the force on the body")
         flags = np.asarray(body)
         if flags.shape != (self.n_particles,):
             raise ValueError(f"force_on_walls: body has shape {flags.shape}; it must flag each of the "

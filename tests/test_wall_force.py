@@ -3,6 +3,8 @@ forces known without it: the hydrostatic pressure on a tank's floor and lid, the
 fluid, and the body force that a steady channel flow's wall shear must carry; then the drag of
 Schaefer & Turek's confined cylinder (the `cylinder` validation case)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -57,6 +59,15 @@ def test_the_body_is_checked(tank):
         tank.force_on_walls(np.ones(3, dtype=bool))
     with pytest.raises(ValueError, match="not wall particles"):
         tank.force_on_walls(tank.kind == KIND_CODES["fluid"])
+
+
+def test_the_difference_pair_pressure_is_refused():
+    """With p_b - p_a the fluid's own pairs do not cancel: the wall pairs' reaction is no force on a body."""
+    scene = hydrostatic.build_scene(10)
+    scene = dataclasses.replace(scene, numerics=dataclasses.replace(scene.numerics, pressure_gradient="difference"))
+    sim = Simulation(scene, threads=1)
+    with pytest.raises(ValueError, match="pressure_gradient"):
+        sim.force_on_walls(sim.kind == KIND_CODES["wall"])
 
 
 def test_the_recirculation_length_is_where_the_wake_turns():
