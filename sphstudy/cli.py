@@ -57,7 +57,7 @@ def _cmd_validate(args) -> int:
     if overrides:
         options["numerics"] = dataclasses.replace(default_numerics(args.name), **overrides)
     if args.p_back is not None:
-        if args.name not in ("poiseuille", "couette", "taylor_green", "mixing_layer"):
+        if args.name not in ("poiseuille", "couette", "taylor_green", "mixing_layer", "cylinder", "cylinder_shedding"):
             print(f"sphstudy validate: error: --p-back is fixed by the {args.name} case", file=sys.stderr)
             return 2
         options["p_back"] = args.p_back

@@ -26,6 +26,7 @@ VALIDATION_CASES = {
     "mixing_layer": ("mixing_layer", 10, "particles across the layer's thickness delta"),
     "sound_wave": ("sound_wave", 40, "particles per wavelength"),
     "cylinder": ("cylinder", 10, "particles across the cylinder's diameter"),
+    "cylinder_shedding": ("cylinder_shedding", 10, "particles across the cylinder's diameter"),
 }
 
 
