@@ -32,6 +32,22 @@ def test_the_frequency_is_read_off_a_noisy_growing_lift(f_hz):
     assert 1.0 < peak < 1.1 + 0.3
 
 
+def test_an_outlier_at_the_end_adds_no_crossing():
+    # A clean 3 Hz lift that ends falling through negative values, its last sample an outlier of
+    # +3 (the raw lift's acoustic noise reaches that at single samples). Filtered with padding
+    # the end takes the outlier over and crosses zero upwards in the last samples: a spurious
+    # short period (measured without the edge cut: 12 periods, spread 0.14). The lift crosses
+    # upwards at k / 3 - 5 / 24 s, 12 times in [4, 8] s: 11 true periods of 1/3 s.
+    t = np.arange(1, 1601) * cylinder_shedding.SAMPLE_DT
+    lift = np.sin(2 * np.pi * 3.0 * t + 1.25 * np.pi)
+    assert lift[-1] < -0.5 and lift[-2] > lift[-1]
+    lift[-1] += 3.0
+    shed = cylinder_shedding.shedding_frequency(t, lift, t_from=4.0)
+    assert shed["periods"] == 11
+    assert shed["period_spread"] < 0.01
+    assert shed["frequency_hz"] == pytest.approx(3.0, rel=1e-3)
+
+
 def test_a_steady_lift_reports_no_frequency():
     t = np.arange(1, 1601) * cylinder_shedding.SAMPLE_DT
     # Noise alone, low-passed at 9 Hz, still crosses its mean, at irregular intervals: a steady

@@ -16,7 +16,8 @@ README "Confined cylinder").
 The frequency is read off the lift after the shedding has grown to its full amplitude: the
 lift, low-pass filtered at LOWPASS_HZ (three times the benchmark's frequency: the particles'
 acoustic noise lies far above it, at c / dx), its mean removed, crosses zero upwards once a
-period; f is one over the mean spacing of those crossings in the second half of the run. The
+period; f is one over the mean spacing of those crossings in the second half of the run (less
+one cut-off period at the end, where the filter's padding pins the lift to its noisy samples). The
 largest coefficients are the filtered signals' maxima per period, averaged over the periods.
 """
 
@@ -66,7 +67,11 @@ def shedding_frequency(t: np.ndarray, lift: np.ndarray, t_from: float) -> dict:
     fs = 1.0 / float(np.median(np.diff(t)))
     b, a = signal.butter(4, LOWPASS_HZ / (0.5 * fs))
     smooth = signal.filtfilt(b, a, lift)
-    keep = t >= t_from
+    # filtfilt's padding pins the filtered ends to the raw end samples, noise and all (C_L RMS
+    # about 1): within 5 samples of an end the filtered lift is off by up to the raw noise, and an
+    # outlier there adds a crossing. One period of the cut-off (22 samples) is left out at each end.
+    edge = 1.0 / LOWPASS_HZ
+    keep = (t >= max(t_from, t[0] + edge)) & (t <= t[-1] - edge)
     ts, ls = t[keep], smooth[keep] - smooth[keep].mean()
     k = np.nonzero((ls[:-1] < 0.0) & (ls[1:] >= 0.0))[0]
     crossings = ts[k] - ls[k] * (ts[k + 1] - ts[k]) / (ls[k + 1] - ls[k])
@@ -124,6 +129,31 @@ def plot_wake(sim: Simulation, t: np.ndarray, cl: np.ndarray, smooth: np.ndarray
     plt.close(fig)
 
 
+def analyse_forces(t: np.ndarray, cd: np.ndarray, cl: np.ndarray, t_end: float) -> tuple[float, dict]:
+    """The record's error (|St / 0.30 - 1|; inf where the lift does not shed) and its fields,
+    from the force history: drag and lift coefficients sampled at times ``t`` [s] over a run of
+    ``t_end`` [s], analysed over its second half. `run` calls it; so can anyone holding a stored
+    history (results/open_flow/cylinder_shedding/reanalyse.py)."""
+    shed = shedding_frequency(t, cl, 0.5 * t_end)
+    late = t >= 0.5 * t_end
+    extra = {"periods": shed["periods"], "period_spread": shed["period_spread"],
+             "shedding": shed["frequency_hz"] is not None,
+             "drag_coefficient_mean": float(cd[late].mean()),
+             "lift_rms_lowpassed": float(np.std(shed["smooth"][late]))}
+    if shed["frequency_hz"] is None:
+        return math.inf, extra
+    st = shed["frequency_hz"] * cylinder.D / U_MEAN
+    b, a = signal.butter(4, LOWPASS_HZ / (0.5 / float(np.median(np.diff(t)))))
+    cd_smooth = signal.filtfilt(b, a, cd)
+    cross = shed["crossings_s"]
+    extra.update(strouhal=st, strouhal_error=shed["frequency_error_hz"] * cylinder.D / U_MEAN,
+                 shedding_frequency_hz=shed["frequency_hz"],
+                 drag_coefficient_max=period_maxima(t, cd_smooth, cross),
+                 lift_coefficient_max=period_maxima(t, shed["smooth"], cross),
+                 drag_noise_rms=float(np.std((cd - cd_smooth)[late])))
+    return abs(st / ST_REFERENCE - 1.0), extra
+
+
 def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
         t_end: float = T_END, p_back: float = P_BACK, plot=None) -> ValidationResult:
     """The run; ``plot``: a PNG path for `plot_wake` at the end (None: no picture)."""
@@ -148,28 +178,12 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
         cd.append(float(f["total"][0] / scale))
         cl.append(float(f["total"][1] / scale))
     t, cd_a, cl_a = np.asarray(times), np.asarray(cd), np.asarray(cl)
-    shed = shedding_frequency(t, cl_a, 0.5 * t_end)
+    error, extra = analyse_forces(t, cd_a, cl_a, t_end)
     if plot is not None:
-        plot_wake(sim, t, cl_a, shed["smooth"], plot)
+        plot_wake(sim, t, cl_a, shedding_frequency(t, cl_a, 0.5 * t_end)["smooth"], plot)
     extra = {"t_end_s": t_end, "p_back_pa": p_back, "mach": U_MAX / C, "reynolds": U_MEAN * cylinder.D / cylinder.NU,
-             "periods": shed["periods"], "period_spread": shed["period_spread"],
-             "shedding": shed["frequency_hz"] is not None,
-             "drag_coefficient_mean": float(cd_a[t >= 0.5 * t_end].mean()),
-             "lift_rms_lowpassed": float(np.std(shed["smooth"][t >= 0.5 * t_end])),
-             "fluid_particles_end": int(sim.fluid.sum()), "force_history": {"t_s": times, "c_d": cd, "c_l": cl}}
-    if shed["frequency_hz"] is None:
-        error = math.inf  # no Strouhal number: the record's "shedding" is false
-    else:
-        st = shed["frequency_hz"] * cylinder.D / U_MEAN
-        st_err = shed["frequency_error_hz"] * cylinder.D / U_MEAN
-        error = abs(st / ST_REFERENCE - 1.0)
-        b, a = signal.butter(4, LOWPASS_HZ / (0.5 / SAMPLE_DT))
-        cd_smooth = signal.filtfilt(b, a, cd_a)
-        cross = shed["crossings_s"]
-        extra.update(strouhal=st, strouhal_error=st_err, shedding_frequency_hz=shed["frequency_hz"],
-                     drag_coefficient_max=period_maxima(t, cd_smooth, cross),
-                     lift_coefficient_max=period_maxima(t, shed["smooth"], cross),
-                     drag_noise_rms=float(np.std((cd_a - cd_smooth)[t >= 0.5 * t_end])))
+             **extra, "fluid_particles_end": int(sim.fluid.sum()),
+             "force_history": {"t_s": times, "c_d": cd, "c_l": cl}}
     return ValidationResult(
         name="cylinder_shedding", n=n, particles=sim.n_particles, steps=sim.steps,
         wall_s=time.perf_counter() - t0,
