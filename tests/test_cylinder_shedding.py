@@ -67,8 +67,9 @@ def test_the_run_time_is_checked_before_anything_runs():
 
 def test_a_coarse_run_records_its_forces_and_draws_its_wake(tmp_path):
     # N = 4 over 2 s (a few seconds of CPU): far too coarse to shed (the README's table: not
-    # even N = 15 does), but the flow must push the cylinder downstream with a drag of the
-    # benchmark's size (mean C_D 2.6-3.3 at N = 10-20 against the benchmark's peak 3.23).
+    # even N = 10 does), but the flow must push the cylinder downstream with a drag of the
+    # benchmark's size (mean C_D 2.6-3.4 at N = 10-20 against the benchmark's peak 3.23; this
+    # run, with the case's default transport velocity, measured 3.05).
     png = tmp_path / "wake.png"
     r = cylinder_shedding.run(n=4, threads=1, t_end=2.0, plot=png)
     history = r.extra["force_history"]

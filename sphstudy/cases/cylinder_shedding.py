@@ -9,9 +9,12 @@ over a period in [3.22, 3.24] and the largest lift coefficient in [0.99, 1.01].
 What differs from the benchmark, and why: as in `cylinder`, the channel ends at x = 1.0 m at
 the characteristic outlet (8 D behind the cylinder; the benchmark's 2.2 m), the fluid is weakly
 compressible at c = 10 U_m and starts at rest with the inflow ramped along half a cosine
-(RAMP_TIME, 7 acoustic crossings of the channel). The background pressure is rho U_m^2, the
-value that kept 2D-1 stable at every resolution tried (a quarter of it blew up at N = 15 and 30,
-README "Confined cylinder").
+(RAMP_TIME, 7 acoustic crossings of the channel). The particles are kept regular by the
+transport velocity (Adami et al. 2013, F = 1: the regularising push enters the advection, not
+the momentum) in place of 2D-1's shifting, at a background pressure of rho U_m^2 / 4. With it the
+wake sheds from N = 15 on, at St 2.5 % (N = 15) and 1.6 % (N = 20) below the benchmark; with
+2D-1's scheme (shifting A = 2, p_back = rho U_m^2; a quarter of that blew up) only from N = 20
+on, 3.8 % below it (README "Confined cylinder, shedding").
 
 The frequency is read off the lift after the shedding has grown to its full amplitude: the
 lift, low-pass filtered at LOWPASS_HZ (three times the benchmark's frequency: the particles'
@@ -41,12 +44,12 @@ ST_REFERENCE, CD_MAX_REFERENCE, CL_MAX_REFERENCE = 0.30, 3.23, 1.00
 U_MAX = 1.5
 U_MEAN = 2.0 * U_MAX / 3.0
 C = 10.0 * U_MAX
-P_BACK = cylinder.RHO0 * U_MAX**2
+P_BACK = cylinder.RHO0 * U_MAX**2 / 4
 RAMP_TIME = 0.5  # [s]: 7 acoustic crossings of the channel (L / c = 0.067 s), 5 convective times D / U_mean
 T_END = 8.0  # [s]: 80 convective times, about 24 shedding periods
 SAMPLE_DT = 0.005  # [s]: 67 force samples a shedding period (T = D / (St U_mean) = 0.33 s)
 LOWPASS_HZ = 9.0  # three times the benchmark's shedding frequency, 3 Hz
-DEFAULT_NUMERICS = cylinder.DEFAULT_NUMERICS
+DEFAULT_NUMERICS = Numerics(viscosity="morris1997", transport_velocity=1.0, shifting=0.0)
 #: Fewest lift periods in the analysed half of the run for a frequency to be reported.
 MIN_PERIODS = 5
 #: Largest scatter of the periods (standard deviation / mean) of a lift that sheds.
@@ -58,15 +61,21 @@ def inflow_profile(y: np.ndarray) -> np.ndarray:
     return 4.0 * U_MAX * y * (cylinder.H - y) / cylinder.H**2
 
 
+def lowpass(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``x`` sampled at times ``t`` [s], low-passed at LOWPASS_HZ (4th-order Butterworth, run
+    forwards and backwards: no phase shift, so the crossings keep their times)."""
+    fs = 1.0 / float(np.median(np.diff(t)))
+    b, a = signal.butter(4, LOWPASS_HZ / (0.5 * fs))
+    return signal.filtfilt(b, a, x)
+
+
 def shedding_frequency(t: np.ndarray, lift: np.ndarray, t_from: float) -> dict:
     """The lift's period from its upward zero crossings after ``t_from`` [s] (filtered as the
     module's docstring says): frequency [Hz] and its standard error, the number of periods, the
     crossings and the filtered lift. The frequency is None where the lift does not oscillate:
     fewer than MIN_PERIODS crossings, or periods that scatter by more than MAX_PERIOD_SPREAD of
     their mean (low-passed noise also crosses its mean, at irregular intervals)."""
-    fs = 1.0 / float(np.median(np.diff(t)))
-    b, a = signal.butter(4, LOWPASS_HZ / (0.5 * fs))
-    smooth = signal.filtfilt(b, a, lift)
+    smooth = lowpass(t, lift)
     # filtfilt's padding pins the filtered ends to the raw end samples, noise and all (C_L RMS
     # about 1): within 5 samples of an end the filtered lift is off by up to the raw noise, and an
     # outlier there adds a crossing. One period of the cut-off (22 samples) is left out at each end.
@@ -143,8 +152,7 @@ def analyse_forces(t: np.ndarray, cd: np.ndarray, cl: np.ndarray, t_end: float) 
     if shed["frequency_hz"] is None:
         return math.inf, extra
     st = shed["frequency_hz"] * cylinder.D / U_MEAN
-    b, a = signal.butter(4, LOWPASS_HZ / (0.5 / float(np.median(np.diff(t)))))
-    cd_smooth = signal.filtfilt(b, a, cd)
+    cd_smooth = lowpass(t, cd)
     cross = shed["crossings_s"]
     extra.update(strouhal=st, strouhal_error=shed["frequency_error_hz"] * cylinder.D / U_MEAN,
                  shedding_frequency_hz=shed["frequency_hz"],
@@ -180,7 +188,7 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
     t, cd_a, cl_a = np.asarray(times), np.asarray(cd), np.asarray(cl)
     error, extra = analyse_forces(t, cd_a, cl_a, t_end)
     if plot is not None:
-        plot_wake(sim, t, cl_a, shedding_frequency(t, cl_a, 0.5 * t_end)["smooth"], plot)
+        plot_wake(sim, t, cl_a, lowpass(t, cl_a), plot)
     extra = {"t_end_s": t_end, "p_back_pa": p_back, "mach": U_MAX / C, "reynolds": U_MEAN * cylinder.D / cylinder.NU,
              **extra, "fluid_particles_end": int(sim.fluid.sum()),
              "force_history": {"t_s": times, "c_d": cd, "c_l": cl}}

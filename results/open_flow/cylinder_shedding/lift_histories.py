@@ -16,6 +16,14 @@ import numpy as np
 from sphstudy.cases import cylinder_shedding as cs
 
 here = Path(__file__).parent
+
+
+def scheme(numerics: dict) -> str:
+    if numerics["transport_velocity"]:
+        return f"transport velocity F = {numerics['transport_velocity']:g}"
+    return f"shifting A = {numerics['shifting']:g}"
+
+
 runs = [json.loads(line) for line in (here.parent / "validate_cylinder_shedding.jsonl").read_text().splitlines()]
 runs = [r for r in runs if "force_history" in r]
 fig, axes = plt.subplots(len(runs), 1, figsize=(10, 2.1 * len(runs)), sharex=True, squeeze=False)
@@ -29,7 +37,7 @@ for ax, r in zip(axes[:, 0], runs):
     st = "no periodic shedding" if shed["frequency_hz"] is None else \
         f"St = {shed['frequency_hz'] * cs.cylinder.D / cs.U_MEAN:.3f}"
     ax.set(ylim=(-2.5, 2.5), ylabel="C_L",
-           title=f"N = {r['n']}, {'transport velocity F = 1' if 'numerics' in r else 'shifting A = 2'}, "
+           title=f"N = {r['n']}, {scheme(r['numerics'])}, "
                  f"p_back = {r['p_back_pa'] / (cs.cylinder.RHO0 * cs.U_MAX**2):g} rho U_m^2: {st} "
                  f"(periods in the second half {shed['periods']}, spread {shed['period_spread']:.2f})")
     ax.title.set_fontsize(9)
