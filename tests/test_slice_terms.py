@@ -129,11 +129,14 @@ def test_axis_droplet_consistent_hoop_gives_the_sphere_pressure():
 
 
 def test_rayleigh_plateau_grows_only_with_the_hoop_term():
-    jet = rayleigh_plateau.growth(8, 0.7, "paper", samples=10)
-    sheet = rayleigh_plateau.growth(8, 0.7, "off", samples=10)
-    # ka = 0.7: measured 1.12 x Rayleigh's inviscid rate with the hoop term (n = 8, 10 samples);
-    # the bound allows about twice that 12 % deviation.  The sheet without it oscillates and ends
-    # below its start.
-    assert 0.74 < jet["rate_1_s"] / jet["rayleigh_1_s"] < 1.26
+    jet = rayleigh_plateau.growth(7, 0.7, "paper", samples=10)
+    # The control runs over the jet's own window (to where its amplitude passed MAX_AMPLITUDE):
+    # the question is whether the sheet grows while the jet does.
+    sheet = rayleigh_plateau.growth(7, 0.7, "off", samples=10, t_end=jet["t_end_s"])
+    # ka = 0.7, 10 samples, with the hoop term: measured 0.975, 0.976 and 1.12 x Rayleigh's
+    # inviscid rate at n = 6, 7, 8. The bound allows that 12 % scatter between resolutions around
+    # n = 7's 0.976.  The sheet without the term shrinks from its start (it oscillates; max over
+    # start 1.00, measured over its full 2.5 e-foldings too).
+    assert 0.86 < jet["rate_1_s"] / jet["rayleigh_1_s"] < 1.1
     assert jet["amplitude_end"] > 2 * jet["amplitude_start"]
     assert sheet["amplitude_max_over_start"] < 1.1

@@ -89,12 +89,17 @@ def amplitude(sim, k: float, wavelength: float) -> float:
     return float(np.abs(np.sum(sim.volume[m] * phase)) / (RADIUS * wavelength))
 
 
-def growth(n: int, ka: float, hoop: str, threads=None, numerics=None, samples: int = 40) -> dict:
+def growth(n: int, ka: float, hoop: str, threads=None, numerics=None, samples: int = 40,
+           t_end: float | None = None) -> dict:
+    """The mode's amplitude over ``samples`` times up to ``t_end`` [s] (None: EFOLDINGS of the
+    inviscid rate at ka = 0.7), stopping early past MAX_AMPLITUDE, and its fitted growth rate."""
+    if t_end is not None and not t_end > 0:
+        raise ValueError(f"rayleigh_plateau: t_end = {t_end!r} s is out of range: allowed > 0")
     scene, k = build_scene(n, ka, hoop, numerics)
     liq, gas = scene.phases
     ka_used = k * RADIUS
     w_ref = rayleigh_rate(0.7, RADIUS, liq.sigma, liq.rho0, gas.rho0)
-    t_end = EFOLDINGS / w_ref
+    t_end = EFOLDINGS / w_ref if t_end is None else t_end
     sim = Simulation(scene, threads=threads)
     wavelength = scene.domain_hi[0]
     ts, amps = [0.0], [amplitude(sim, k, wavelength)]
