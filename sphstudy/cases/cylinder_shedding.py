@@ -162,9 +162,11 @@ def analyse_forces(t: np.ndarray, cd: np.ndarray, cl: np.ndarray, t_end: float) 
     return abs(st / ST_REFERENCE - 1.0), extra
 
 
-def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
+def run(n: int = 15, threads: int | None = None, numerics: Numerics | None = None,
         t_end: float = T_END, p_back: float = P_BACK, plot=None) -> ValidationResult:
-    """The run; ``plot``: a PNG path for `plot_wake` at the end (None: no picture)."""
+    """The run at ``n`` particles across D (15, the coarsest that sheds with the default scheme:
+    about 33 min on one thread); ``plot``: a PNG path for `plot_wake` at the end (None: no
+    picture)."""
     if not 2.0 <= t_end <= 100.0:
         raise ValueError(f"cylinder_shedding: t_end = {t_end!r} s is out of range: allowed [2, 100] "
                          f"(the shedding needs the second half of the run to hold {MIN_PERIODS} periods)")

@@ -26,7 +26,8 @@ VALIDATION_CASES = {
     "mixing_layer": ("mixing_layer", 10, "particles across the layer's thickness delta"),
     "sound_wave": ("sound_wave", 40, "particles per wavelength"),
     "cylinder": ("cylinder", 10, "particles across the cylinder's diameter"),
-    "cylinder_shedding": ("cylinder_shedding", 10, "particles across the cylinder's diameter"),
+    # 15: the coarsest resolution at which the default scheme sheds (README "Confined cylinder, 2D-2").
+    "cylinder_shedding": ("cylinder_shedding", 15, "particles across the cylinder's diameter"),
 }
 
 
