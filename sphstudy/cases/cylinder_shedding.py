@@ -14,7 +14,7 @@ transport velocity (Adami et al. 2013, F = 1: the regularising push enters the a
 the momentum) in place of 2D-1's shifting, at a background pressure of rho U_m^2 / 4. With it the
 wake sheds from N = 15 on, at St 2.5 % (N = 15) and 1.6 % (N = 20) below the benchmark; with
 2D-1's scheme (shifting A = 2, p_back = rho U_m^2; a quarter of that blew up) only from N = 20
-on, 3.8 % below it (README "Confined cylinder, shedding").
+on, 3.8 % below it (README "Confined cylinder, 2D-2").
 
 The frequency is read off the lift after the shedding has grown to its full amplitude: the
 lift, low-pass filtered at LOWPASS_HZ (three times the benchmark's frequency: the particles'
@@ -165,7 +165,7 @@ def analyse_forces(t: np.ndarray, cd: np.ndarray, cl: np.ndarray, t_end: float) 
 def run(n: int = 15, threads: int | None = None, numerics: Numerics | None = None,
         t_end: float = T_END, p_back: float = P_BACK, plot=None) -> ValidationResult:
     """The run at ``n`` particles across D (15, the coarsest that sheds with the default scheme:
-    about 33 min on one thread); ``plot``: a PNG path for `plot_wake` at the end (None: no
+    about 35 min on one thread); ``plot``: a PNG path for `plot_wake` at the end (None: no
     picture)."""
     if not 2.0 <= t_end <= 100.0:
         raise ValueError(f"cylinder_shedding: t_end = {t_end!r} s is out of range: allowed [2, 100] "
