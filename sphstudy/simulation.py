@@ -195,7 +195,9 @@ class Simulation:
     def force_on_walls(self, body: np.ndarray) -> dict[str, np.ndarray]:
         """Force per unit depth [N/m] that the fluid exerts on the wall particles flagged by the
         boolean (n,) array ``body`` (a cylinder, a plate), from the last step's pressures and
-        ghost velocities: ``pressure`` and ``viscous`` (each (2,): x, y) and their ``total``.
+        ghost velocities: ``pressure``, ``viscous`` and ``transport`` (each (2,): x, y) and their
+        ``total``. ``transport`` is the wall pairs' share of the transport velocity's stress term
+        (zero without ``Numerics.transport_velocity``).
 
         It is the reaction of the fluid-wall pair forces, which is the force on the body only if
         the fluid's own pairs cancel: with ``Numerics.pressure_gradient = "difference"`` they do
@@ -214,7 +216,7 @@ class Simulation:
         if np.any(flags & ~walls):
             raise ValueError("force_on_walls: body flags particles that are not wall particles")
         f = np.array(self._solver.force_on_walls(flags.astype(np.uint8)))
-        return {"pressure": f[:2], "viscous": f[2:], "total": f[:2] + f[2:]}
+        return {"pressure": f[:2], "viscous": f[2:4], "transport": f[4:], "total": f[:2] + f[2:4] + f[4:]}
 
     def fluid_mass_by_phase(self) -> np.ndarray:
         """Fluid mass per unit depth now, per phase [kg/m]."""

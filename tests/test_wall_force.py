@@ -93,3 +93,47 @@ def test_the_confined_cylinder_drag_at_a_coarse_resolution():
     # Most of the drag at Re = 20 is pressure drag (the benchmark's own split is not quoted;
     # measured 65 % here at n = 10-20): both parts must be there.
     assert 0.5 < r.extra["drag_coefficient_pressure_part"] / cd < 0.8
+
+
+def test_the_transport_velocity_stress_of_the_wall_pairs_is_part_of_the_force():
+    """With the transport velocity the wall pairs also carry the stress term's share (fluid a
+    gains (1/2)(V_a^2 + V_b^2) A_a . grad W_ab, A_a = rho_a u_a (x) (dt/2) a_b,a): evaluated here
+    from the formula, in NumPy over every fluid-wall pair, with the a_b the step's pass read.
+    A jittered, moving channel makes the push, and so the term, large."""
+    scene = poiseuille.build_scene(10)
+    scene = dataclasses.replace(scene, numerics=dataclasses.replace(scene.numerics, transport_velocity=1.0))
+    rng = np.random.default_rng(3)
+    fluid0 = scene.kind == KIND_CODES["fluid"]
+    pos = scene.positions.copy()
+    pos[fluid0] += rng.normal(0.0, 0.1 * scene.dx, (fluid0.sum(), 2))
+    vel = np.where(fluid0[:, None], rng.normal(0.0, 0.01, pos.shape) + [0.02, 0.0], 0.0)
+    sim = Simulation(dataclasses.replace(scene, positions=pos, velocities=vel), threads=1)
+    sim.step()
+    push = dict(zip(sim.ids, np.array(sim._solver.transport_acc)))
+    t_before = sim.time
+    sim.step()
+    dt = sim.time - t_before  # the drift's step, which the pass's u~ - u = (dt/2) a_b used
+    walls = sim.kind == KIND_CODES["wall"]
+    f = sim.force_on_walls(walls)
+
+    h = scene.dx * scene.numerics.support_over_dx / 3.0
+    a_idx, b_idx = np.nonzero(sim.fluid)[0], np.nonzero(walls)[0]
+    d = sim.positions[a_idx, None, :] - sim.positions[None, b_idx, :]
+    length = scene.domain_hi[0] - scene.domain_lo[0]
+    d[..., 0] -= length * np.round(d[..., 0] / length)  # periodic in x
+    r = np.hypot(d[..., 0], d[..., 1])
+    q = r / h
+    bracket = sum(c * np.maximum(e - q, 0.0) ** 4 for e, c in ((3, 1), (2, -6), (1, 15)))
+    dW_r = -5.0 * 7.0 / (478.0 * np.pi * h**3) * bracket / np.where(r > 0, r, 1.0)
+    V = sim.volume
+    w = 0.5 * (V[a_idx, None] ** 2 + V[None, b_idx] ** 2) * dW_r
+    drift = 0.5 * dt * np.array([push[i] for i in sim.ids[a_idx]])
+    drift_dot_d = np.einsum("ak,abk->ab", drift, d)
+    rho_u = sim.density[a_idx, None] * sim.velocities[a_idx]
+    expected = -np.einsum("ab,ab,ak->k", w, drift_dot_d, rho_u)
+    # Round-off of a few hundred pair terms of either sign (measured 4e-16 of the largest part).
+    # Two steps after the start the term is 2.3e-4 of the viscous force (on the cylinder, after
+    # seconds of flow, 10 % of the drag), far above that round-off: the check can fail.
+    assert f["transport"] == pytest.approx(expected, rel=1e-9, abs=1e-12 * np.abs(expected).max())
+    assert np.abs(expected).max() > 1e-5 * np.abs(f["viscous"]).max()
+    assert f["total"] == pytest.approx(f["pressure"] + f["viscous"] + f["transport"])

@@ -283,7 +283,8 @@ void bind_solver(py::module_& m) {
              py::gil_scoped_release release;
              return s.force_on_walls(flags);
            }, py::arg("body"),
-           "(F_px, F_py, F_vx, F_vy) [N/m]: the pressure and viscous force of the fluid on the flagged wall particles.")
+           "(F_px, F_py, F_vx, F_vy, F_tx, F_ty) [N/m]: the pressure, viscous and transport-velocity stress force "
+           "of the fluid on the flagged wall particles.")
       .def_property_readonly("mass_in", &Solver::mass_in, "Mass that entered per phase [kg/m].")
       .def_property_readonly("mass_out", &Solver::mass_out, "Mass that left per phase [kg/m].")
       .def_property_readonly("mass_lost", &Solver::mass_lost, "Mass of fluid that escaped the domain per phase [kg/m].")

@@ -278,6 +278,7 @@ template <class Kernel>
 void Solver::transport_velocity_pass(const Kernel& kernel) {
   // The stress term reads the a_b its particles drifted with: the new one goes to a scratch
   // array and replaces the field only once the pass is over.
+  transport_used_.assign(ps_.transport_acc.begin(), ps_.transport_acc.end());  // for force_on_walls
   terms::transport_velocity_terms(ps_, nl_, active_, params_.domain, kernel, phases_, params_.transport_velocity,
                                   dt_drift_, transport_next_);
   std::copy(transport_next_.begin(), transport_next_.end(), ps_.transport_acc.begin());
@@ -547,19 +548,24 @@ std::vector<Real> Solver::sample(const std::vector<Real>& points, int liquid_pha
   return sample_out_;
 }
 
-std::array<Real, 4> Solver::force_on_walls(const std::vector<std::uint8_t>& body) {
+std::array<Real, 6> Solver::force_on_walls(const std::vector<std::uint8_t>& body) {
   if (body.size() != static_cast<std::size_t>(ps_.size()))
     throw std::invalid_argument("body must hold one flag per particle");
   if (!initialized_) initialize();
-  std::array<Real, 4> f{};
+  std::array<Real, 6> f{};
+  // The stress pass's a_b, once a pass has run on this particle set (not before the first step
+  // or right after a restore: then there is no relative motion to count).
+  const bool transport = params_.transport_velocity > 0 && transport_used_.size() == ps_.transport_acc.size();
+  const std::vector<Real>* used = transport ? &transport_used_ : nullptr;
   with_kernel(params_, [&](const auto& k) {
     const Real eta = params_.eta_over_h * k.h;
     const Real sign = params_.pressure_difference ? -1.0 : 1.0;
     if (params_.viscosity == ViscosityKind::Macia2011)
       f = force_on_walls_of(ps_, nl_, params_.domain, k, MaciaViscosity{params_.viscous_K}, phases_, eta * eta, sign,
-                            ghost_vel_, body);
+                            ghost_vel_, body, used, 0.5 * dt_drift_);
     else
-      f = force_on_walls_of(ps_, nl_, params_.domain, k, MorrisViscosity{}, phases_, eta * eta, sign, ghost_vel_, body);
+      f = force_on_walls_of(ps_, nl_, params_.domain, k, MorrisViscosity{}, phases_, eta * eta, sign, ghost_vel_, body,
+                            used, 0.5 * dt_drift_);
   });
   return f;
 }

@@ -23,7 +23,7 @@ What differs from the benchmark, and why:
   record says how well).
 
 The force on the cylinder is the momentum the scheme exchanges with its wall particles
-(`Simulation.force_on_walls`), the pressure and viscous parts reported apart. n counts
+(`Simulation.force_on_walls`), the pressure and transport-velocity parts reported apart. n counts
 particles across D.
 """
 
@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -118,12 +119,15 @@ def recirculation_length(xs: np.ndarray, u: np.ndarray) -> float:
 
 
 def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
-        t_end: float = T_END, c: float = C, p_back: float = P_BACK) -> ValidationResult:
+        t_end: float = T_END, c: float = C, p_back: float = P_BACK,
+        observe: Callable[[Simulation], None] | None = None) -> ValidationResult:
+    """The 2D-1 run at n particles across D; ``observe(sim)``, if given, is called after each of
+    the SAMPLES force samples (a diagnostic's hook: results/open_flow/cylinder_momentum_balance)."""
     t0 = time.perf_counter()
     scene = build_scene(n, numerics, c, p_back)
     sim = Simulation(scene, threads=threads)
     scale = 0.5 * RHO0 * U_MEAN**2 * D
-    times, cd, cl, cd_p = [], [], [], []
+    times, cd, cl, cd_p, cd_t = [], [], [], [], []
     line = axis_points(scene.dx)
     u_line = np.zeros(len(line))
     line_samples = 0
@@ -141,9 +145,12 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
         cd.append(float(f["total"][0] / scale))
         cl.append(float(f["total"][1] / scale))
         cd_p.append(float(f["pressure"][0] / scale))
+        cd_t.append(float(f["transport"][0] / scale))
         if sim.time > 0.5 * t_end:  # the wake's mean velocity over the averaging window
             u_line += sim.sample(line)[:, 2]
             line_samples += 1
+        if observe is not None:
+            observe(sim)
     # The force of one instant carries the particles' acoustic noise (about 10 % of C_D at
     # n = 10, measured): the coefficients and the wake's velocity (for the recirculation
     # length) are means over the second half of the run; the coefficients' uncertainty is the
@@ -151,7 +158,7 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
     # to the last.
     window = np.asarray(times) > 0.5 * t_end
     blocks = {name: np.array([b.mean() for b in np.array_split(np.asarray(v)[window], 5)])
-              for name, v in (("cd", cd), ("cl", cl), ("cd_p", cd_p))}
+              for name, v in (("cd", cd), ("cl", cl), ("cd_p", cd_p), ("cd_t", cd_t))}
     cd_mean, cl_mean = float(blocks["cd"].mean()), float(blocks["cl"].mean())
     la = recirculation_length(line[:, 0], u_line / max(line_samples, 1))
     return ValidationResult(
@@ -161,6 +168,7 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
         extra={"drag_coefficient": cd_mean, "drag_coefficient_spread": float(blocks["cd"].std(ddof=1) / math.sqrt(5)),
                "drag_change_over_window": float(blocks["cd"][-1] - blocks["cd"][0]) / abs(cd_mean),
                "drag_coefficient_pressure_part": float(blocks["cd_p"].mean()),
+               "drag_coefficient_transport_part": float(blocks["cd_t"].mean()),
                "drag_noise_rms": float(np.std(np.asarray(cd)[window])),
                "lift_coefficient": cl_mean, "lift_coefficient_spread": float(blocks["cl"].std(ddof=1) / math.sqrt(5)),
                "recirculation_length_m": la, "recirculation_length_error": abs(la / LA_REFERENCE - 1.0),

@@ -175,7 +175,7 @@ def run(n: int = 15, threads: int | None = None, numerics: Numerics | None = Non
     sim = Simulation(scene, threads=threads)
     scale = 0.5 * cylinder.RHO0 * U_MEAN**2 * cylinder.D
     samples = int(round(t_end / SAMPLE_DT))
-    times, cd, cl = [], [], []
+    times, cd, cl, cd_t = [], [], [], []
     for k in range(1, samples + 1):
         t_next = k * t_end / samples
         if sim.time < RAMP_TIME:
@@ -187,13 +187,15 @@ def run(n: int = 15, threads: int | None = None, numerics: Numerics | None = Non
         times.append(sim.time)
         cd.append(float(f["total"][0] / scale))
         cl.append(float(f["total"][1] / scale))
+        cd_t.append(float(f["transport"][0] / scale))
     t, cd_a, cl_a = np.asarray(times), np.asarray(cd), np.asarray(cl)
     error, extra = analyse_forces(t, cd_a, cl_a, t_end)
     if plot is not None:
         plot_wake(sim, t, cl_a, lowpass(t, cl_a), plot)
     extra = {"t_end_s": t_end, "p_back_pa": p_back, "mach": U_MAX / C, "reynolds": U_MEAN * cylinder.D / cylinder.NU,
              **extra, "fluid_particles_end": int(sim.fluid.sum()),
-             "force_history": {"t_s": times, "c_d": cd, "c_l": cl}}
+             # c_d_transport: the transport velocity's stress on the wall pairs, part of c_d
+             "force_history": {"t_s": times, "c_d": cd, "c_l": cl, "c_d_transport": cd_t}}
     return ValidationResult(
         name="cylinder_shedding", n=n, particles=sim.n_particles, steps=sim.steps,
         wall_s=time.perf_counter() - t0,

@@ -146,7 +146,7 @@ class Solver {
   // Force per unit depth [N/m] that the fluid exerts on the wall particles flagged in `body`
   // (one flag per particle, in the current order): {pressure x, y, viscous x, y}, from the
   // last evaluation (wall_force.hpp).
-  std::array<Real, 4> force_on_walls(const std::vector<std::uint8_t>& body);
+  std::array<Real, 6> force_on_walls(const std::vector<std::uint8_t>& body);
   const std::vector<Real>& mass_in() const { return mass_.in; }
   const std::vector<Real>& mass_out() const { return mass_.out; }
   const std::vector<Real>& mass_lost() const { return mass_.lost; }
@@ -195,6 +195,7 @@ class Solver {
   std::vector<Real> ghost_vel_, grad_c_;
   std::vector<Real> riemann_switch_;  // Balsara's factors of this step, copied to Particles::shear_switch after the pass
   std::vector<Real> transport_next_;  // a_b of this force evaluation, copied to Particles::transport_acc after it
+  std::vector<Real> transport_used_;  // the a_b the last stress pass read (its wall pairs, for force_on_walls)
   std::vector<Real> edac_rate_, edac_kept_;  // dp/dt of this evaluation; the evolved pressures across the density pass
   bool edac_started_ = false;  // the pressures are the evolved ones (after the first evaluation or a restore)
   Real dt_drift_ = 0.0;  // the step the last drift took (0 before the first: no relative motion yet)
