@@ -240,7 +240,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         "results/<preset>/ (table3.csv, figures, report.html), and the accuracy study in results/accuracy/.",
     )
     p.add_argument("--preset", default="demo", help="simulation preset, one of: " + _allowed(preset_names())
-                   + " (default demo: all 13 cases in about 10 minutes on 2 cores)")
+                   + " (default demo: all 13 cases, 6-30 minutes on 2 cores as fast as the machine is: README, Quickstart)")
     p.add_argument("--cases", help="comma-separated Table 2 names (default: all)")
     p.add_argument("--cores", default="all", help="cores snakemake may use at once (default: all)")
     p.add_argument("--profile", help="snakemake profile: a folder, or the name of one shipped in "

@@ -1,6 +1,14 @@
-import pytest
+import os
 
-from sphstudy import _core
+# pytest runs the suite on every core (pytest-xdist, `-n auto` in pyproject.toml), one test per
+# worker. An OpenMP thread that spins while it waits takes its time slice from the other worker's
+# test; PASSIVE makes it sleep instead. Set before the core (and its OpenMP runtime) is loaded;
+# results do not depend on it, only the waiting does.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+import pytest  # noqa: E402
+
+from sphstudy import _core  # noqa: E402
 
 
 @pytest.fixture(autouse=True)

@@ -27,7 +27,7 @@ def test_quickstart_is_what_ci_runs():
     assert run == "sphstudy campaign"
     commands = ci_commands()
     assert install in commands and block[1] in commands
-    short = "sphstudy campaign --preset smoke --cases PL4,AL2M4"
+    short = "sphstudy campaign --preset smoke --cases PL4,AL2M4 --accuracy-sweep tiny"
     assert short in commands and f"`{short}`" in README
     assert commands.index(install) < commands.index(short) < commands.index(block[1])
     assert not any(line.startswith("cd ") for line in commands[commands.index(install):]), \

@@ -1,7 +1,7 @@
 """Run presets: resolution, physical time and sampling of an atomizer run.
 
 smoke   a pipeline check: runs in well under 2 minutes on 2 cores (CI).
-demo    the campaign's default: the 13 cases of Table 2 in about 10 minutes on 2 cores.
+demo    the campaign's default: the 13 cases of Table 2, 6-30 minutes on 2 cores (README, Quickstart).
 study   13 particles across D_l and 20 ms (50 Hz resolved): about an hour per case on 2 cores.
 quick   20 particles across D_l and 40 ms (a few hundred Hz resolved): hours on a workstation.
 paper   40 particles across D_l and 100 ms: a cluster job (see the README for its cost).
