@@ -18,9 +18,11 @@ from sphstudy.cases import cylinder_shedding as cs
 here = Path(__file__).parent
 
 
-def scheme(numerics: dict) -> str:
+def scheme(numerics: dict, history: dict) -> str:
     if numerics["transport_velocity"]:
-        return f"transport velocity F = {numerics['transport_velocity']:g}"
+        # Records from before stop 27 lack the stress term's wall pairs in their force.
+        part = "with" if "c_d_transport" in history else "no"
+        return f"transport velocity F = {numerics['transport_velocity']:g} ({part} transport part)"
     return f"shifting A = {numerics['shifting']:g}"
 
 
@@ -37,10 +39,10 @@ for ax, r in zip(axes[:, 0], runs):
     st = "no periodic shedding" if shed["frequency_hz"] is None else \
         f"St = {shed['frequency_hz'] * cs.cylinder.D / cs.U_MEAN:.3f}"
     ax.set(ylim=(-2.5, 2.5), ylabel="C_L",
-           title=f"N = {r['n']}, {scheme(r['numerics'])}, "
+           title=f"N = {r['n']}, {scheme(r['numerics'], r['force_history'])}, "
                  f"p_back = {r['p_back_pa'] / (cs.cylinder.RHO0 * cs.U_MAX**2):g} rho U_m^2: {st} "
                  f"(periods in the second half {shed['periods']}, spread {shed['period_spread']:.2f})")
-    ax.title.set_fontsize(9)
+    ax.title.set_fontsize(8)
 axes[-1, 0].set_xlabel("t [s]")
 fig.suptitle(f"Schaefer & Turek 2D-2 (Re = 100): lift, each sample (grey) and low-passed at {cs.LOWPASS_HZ:g} Hz; "
              "dashed: the benchmark's C_L max", fontsize=10)
