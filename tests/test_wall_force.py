@@ -86,9 +86,10 @@ def test_the_confined_cylinder_drag_at_a_coarse_resolution():
     """Schaefer & Turek's 2D-1 at 8 particles across D, 4 s (the ramp and 3 s of flow)."""
     r = cylinder.run(n=8, threads=1, t_end=4.0)
     cd = r.extra["drag_coefficient"]
-    # Measured 5.72, 2.4 % above the benchmark's 5.58 (the same offset as at n = 20 over 6 s,
-    # README: the confined cylinder), with a standard error of 1.0 % from the particles'
-    # acoustic noise: the tolerance is the offset plus two standard errors.
+    # Measured 5.687 with the case's transport velocity, 1.9 % above the benchmark's 5.58 (1.0-1.7 %
+    # at N = 10-30 over 6 s, README: the confined cylinder; 5.717, +2.4 %, with shifting), with a
+    # standard error of about 1 % from the particles' acoustic noise: the tolerance is the
+    # larger offset plus two standard errors.
     assert cd == pytest.approx(cylinder.CD_REFERENCE, rel=0.045)
     # Most of the drag at Re = 20 is pressure drag (the benchmark's own split is not quoted;
     # measured 65 % here at n = 10-20): both parts must be there.

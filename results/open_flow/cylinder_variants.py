@@ -15,7 +15,7 @@ from sphstudy.cli import _json_default
 from sphstudy.config import Numerics
 
 VARIANTS = {
-    "default": cylinder.DEFAULT_NUMERICS,
+    "default": cylinder.SHIFTING_NUMERICS,  # the case's default until stop 28, as the records name it
     # p_b - p_a: the background pressure leaves the momentum (the force on the walls is then the
     # reaction of pair forces that no longer balance, see the record's note)
     "diff_shift2": Numerics(viscosity="morris1997", shifting=2.0, pressure_gradient="difference"),

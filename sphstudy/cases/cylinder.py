@@ -59,8 +59,14 @@ P_BACK = 0.25 * RHO0 * U_MAX**2
 RAMP_TIME = 1.0  # [s]: three acoustic crossings of the channel's length, L / c = 0.33 s
 T_END = 6.0  # [s]: 12 convective times D / U_mean; the drag's settling is measured (`run`)
 #: Morris' viscous operator: on the Taylor-Green vortex the paper's Eq. 7 decays 16-17 % too fast
-#: on a deformed lattice (README, Validation), and at Re = 20 the drag is mostly viscous.
-DEFAULT_NUMERICS = Numerics(viscosity="morris1997", shifting=2.0)
+#: on a deformed lattice (README, Validation), and at Re = 20 the drag is mostly viscous. The
+#: transport velocity (F = 1) regularises the particles: with it C_D is 1.0-1.9 % high at
+#: N = 8-30 by the wall force and agrees with a momentum balance to 0.4-0.8 %, and N = 30 runs
+#: (results/open_flow/cylinder_momentum_balance/runs.jsonl). Shifting A = 2, the default before,
+#: gave 2.4-3.1 % and blew up at N = 30 at this p_back.
+DEFAULT_NUMERICS = Numerics(viscosity="morris1997", transport_velocity=1.0)
+#: The former default, kept for the records that name it.
+SHIFTING_NUMERICS = Numerics(viscosity="morris1997", shifting=2.0)
 #: Force samples over the run, one every 0.01 s at T_END (about 14 steps at n = 10).
 SAMPLES = 600
 

@@ -4,7 +4,7 @@ a rectangle around the cylinder, away from every wall, instead of from the wall 
 
     python -P results/open_flow/cylinder_momentum_balance/balance.py N VARIANT [P_BACK]   # e.g. 15 default
 
-VARIANT is `default` (the case's shifting A = 2) or `tvf1` (the transport velocity, F = 1, in its
+VARIANT is `default` (shifting A = 2, the case's default until stop 28) or `tvf1` (the transport velocity, F = 1, in its
 place); P_BACK is the background pressure over rho U_m^2 (default: the case's 0.25).
 
 For a steady flow the force of the fluid on the body is the flux of momentum through any surface
@@ -41,7 +41,7 @@ from sphstudy.cases import cylinder
 from sphstudy.config import Numerics
 
 VARIANTS = {
-    "default": cylinder.DEFAULT_NUMERICS,
+    "default": cylinder.SHIFTING_NUMERICS,  # the case's default until stop 28, as the records name it
     "tvf1": Numerics(viscosity="morris1997", transport_velocity=1.0),
 }
 #: The control surface [m]: 0.05 m (one radius) upstream of the cylinder's front, 0.1 m (one D)
