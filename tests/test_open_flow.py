@@ -172,6 +172,8 @@ def test_the_inflow_buffer_is_a_mass_flux_inlet_not_a_piston():
     assert pulse < 0.85 * open_channel.piston_pressure(U)
     with pytest.raises(ValueError, match=r"inlet speed U = 400.0 m/s is out of range: allowed \(0, c = 340.0\) m/s"):
         open_channel.inlet_compression(400.0)
+    with pytest.raises(ValueError, match=r"count_samples = 15 is out of range: allowed a multiple of 10, at least 10"):
+        open_channel.run(n=10, count_samples=15)
 
 
 def test_shifting_leaves_the_exit_outlet_and_interface_bands_alone(tmp_path):

@@ -45,11 +45,10 @@ def main():
                           "command": command}))
         return
     options = VARIANTS[name]
-    if "p_back_over_dynamic" in options:
-        open_channel.P_BACK = options["p_back_over_dynamic"] * open_channel.RHO0 * open_channel.U_B**2
-    open_channel.COUNT_SAMPLES = samples
-    r = open_channel.run(n=n, threads=1, numerics=options.get("numerics"))
-    record = {"variant": name, "n": n, "count_samples": samples, "p_back_pa": open_channel.P_BACK,
+    p_back = (options["p_back_over_dynamic"] * open_channel.RHO0 * open_channel.U_B**2
+              if "p_back_over_dynamic" in options else open_channel.P_BACK)
+    r = open_channel.run(n=n, threads=1, numerics=options.get("numerics"), p_back=p_back, count_samples=samples)
+    record = {"variant": name, "n": n, "count_samples": samples, "p_back_pa": p_back,
               "profile_error": r.error, "steps": r.steps, "particles": r.particles, "wall_s": r.wall_s,
               **r.extra, "command": command}
     record["pressure_gradient_over_exact"] = record["pressure_gradient_pa_per_m"] / record["pressure_gradient_exact_pa_per_m"] - 1.0

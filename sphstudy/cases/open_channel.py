@@ -35,6 +35,7 @@ import time
 
 import numpy as np
 from scipy.optimize import brentq
+from scipy.stats import linregress
 
 from ..config import KIND_CODES, InflowSpec, Numerics, OpenBoundaries, OutletSpec, Phase, Scene
 from ..geometry import lattice, particle_block, stack_blocks, wall_layers
@@ -113,13 +114,14 @@ def channel_with_open_ends(name: str, dx: float, length: float, height: float, i
         p_back=p_back, numerics=numerics, open_boundaries=boundaries)
 
 
-def build_scene(n: int = 20, numerics: Numerics | None = None, inlet_speed: float = U_B) -> Scene:
+def build_scene(n: int = 20, numerics: Numerics | None = None, inlet_speed: float = U_B,
+                p_back: float = P_BACK) -> Scene:
     numerics = numerics or DEFAULT_NUMERICS
     dx = H / n
     L = LENGTH * H
     fluid = particle_block(lattice(0.0, L, 0.0, H, dx), KIND_CODES["fluid"], RHO0)
     return channel_with_open_ends("open_channel", dx, L, H, [fluid], Phase("gas", rho0=RHO0, c=C, mu=MU, gamma=1.0),
-                                  P_BACK, numerics, inflow_speed=inlet_speed)
+                                  p_back, numerics, inflow_speed=inlet_speed)
 
 
 def developed_pressure_gradient(U: float) -> float:
@@ -163,33 +165,35 @@ def first_pulse(sim: Simulation, samples: int = 40) -> float:
     for k in range(1, samples + 1):
         sim.advance_to(k * t_pulse / samples)
         near = section(sim, PULSE_X - 0.5 * dx / H, PULSE_X + 0.5 * dx / H)
-        pulse = max(pulse, float(sim.pressure[near].mean() - P_BACK))
+        pulse = max(pulse, float(sim.pressure[near].mean() - sim.scene.p_back))
     return pulse
 
 
 def count_drift(times: np.ndarray, counts: np.ndarray) -> tuple[float, float]:
     """The least-squares line's change of the count over the samples' span, relative to its mean,
     and that change's standard error (the residuals taken as independent)."""
-    t = times - times.mean()
-    slope, intercept = np.polyfit(t, counts, 1)
-    resid = counts - (slope * t + intercept)
-    se_slope = math.sqrt(float(np.sum(resid**2)) / (len(t) - 2) / float(np.sum(t**2)))
-    span = float(times[-1] - times[0])
-    mean = float(counts.mean())
-    return float(slope) * span / mean, se_slope * span / mean
+    fit = linregress(times, counts)
+    scale = float(times[-1] - times[0]) / float(counts.mean())
+    return float(fit.slope) * scale, float(fit.stderr) * scale
 
 
-def run(n: int = 20, threads: int | None = None, numerics: Numerics | None = None) -> ValidationResult:
+def run(n: int = 20, threads: int | None = None, numerics: Numerics | None = None, p_back: float = P_BACK,
+        count_samples: int = COUNT_SAMPLES) -> ValidationResult:
+    """The case at n particles across H; ``count_samples`` snapshots over the second half (another
+    number is another realisation: its stops split other steps)."""
+    if count_samples < 10 or count_samples % 10:
+        raise ValueError(f"count_samples = {count_samples} is out of range: allowed a multiple of 10, at least 10 "
+                         "(the gradient's standard error takes 10 blocks)")
     t0 = time.perf_counter()
-    scene = build_scene(n, numerics)
+    scene = build_scene(n, numerics, p_back=p_back)
     sim = Simulation(scene, threads=threads)
     pulse = first_pulse(sim)
     t_pulse = sim.time
     t_half = 0.5 * (t_pulse + T_END)
     sim.advance_to(t_half)
     times, counts, slopes, densities, row_errors = [], [], [], [], []
-    for k in range(1, COUNT_SAMPLES + 1):
-        sim.advance_to(t_half + k * (T_END - t_half) / COUNT_SAMPLES)
+    for k in range(1, count_samples + 1):
+        sim.advance_to(t_half + k * (T_END - t_half) / count_samples)
         times.append(sim.time)
         counts.append(int(sim.fluid.sum()))
         # The pressure gradient of every snapshot: a single fit carries the particles' pressure
@@ -232,6 +236,6 @@ def run(n: int = 20, threads: int | None = None, numerics: Numerics | None = Non
                "first_pulse_over_piston": pulse / piston_pressure() - 1.0,
                "fluid_count_change_second_half": count_change,
                "fluid_count_drift_second_half": drift, "fluid_count_drift_standard_error": drift_se,
-               "fluid_count_one_column": n / float(counts.mean()), "count_samples": COUNT_SAMPLES,
+               "fluid_count_one_column": n / float(counts.mean()), "count_samples": count_samples,
                "t_end_s": T_END,
                "mach": MACH, "reynolds": REYNOLDS})
