@@ -2,7 +2,7 @@
 
 smoke   a pipeline check: runs in well under 2 minutes on 2 cores (CI).
 demo    the campaign's default: the 13 cases of Table 2, 6-30 minutes on 2 cores (README, Quickstart).
-study   13 particles across D_l and 20 ms (50 Hz resolved): about an hour per case on 2 cores.
+study   10 particles across D_l and 20 ms (50 Hz resolved): about an hour per case on 2 cores.
 quick   20 particles across D_l and 40 ms (a few hundred Hz resolved): hours on a workstation.
 paper   40 particles across D_l and 100 ms: a cluster job (see the README for its cost).
 
@@ -62,11 +62,13 @@ class Preset:
 PRESETS = {p.name: p for p in (
     Preset("smoke", dx=0.4e-3, t_end=0.2e-3, sample_rate=100e3, frame_rate=20e3, checkpoint_interval=60.0),
     Preset("demo", dx=0.3e-3, t_end=1e-3, sample_rate=50e3, frame_rate=5e3, checkpoint_interval=120.0),
-    # The finest spacing at which one liquid case's 20 ms fit in 90 minutes on 2 cores: PL6 at
-    # 0.15 mm ran 5,287 steps (0.4 ms) at 4.5 M particle-steps/s with its sampling, so 20 ms is
-    # 264,000 steps of about 60,000 particles, about an hour (0.125 mm: about 100 min). Images at
-    # 10 kHz give POD 200 frames in 20 ms (the camera's 1200 Hz would give 24).
-    Preset("study", dx=0.15e-3, t_end=20e-3, sample_rate=20e3, frame_rate=10e3, checkpoint_interval=600.0),
+    # The finest spacing at which one liquid case's 20 ms fit in 90 minutes on 2 cores with the
+    # default scheme: PL6 at 0.2 mm ran the whole 20 ms (200,133 steps of 32,400 particles) in
+    # 64.6 min at 1.67 M particle-steps/s with its sampling (2026-12-22). At 0.15 mm it is
+    # 1.65e10 particle-steps, about 2.7 h at that rate (the 0.15 mm preset of before was sized
+    # from 0.4 ms of the scheme without the Riemann dissipation on a faster day: 4.5 M/s). Images
+    # at 10 kHz give POD 200 frames in 20 ms (the camera's 1200 Hz would give 24).
+    Preset("study", dx=0.2e-3, t_end=20e-3, sample_rate=20e3, frame_rate=10e3, checkpoint_interval=600.0),
     Preset("quick", dx=0.1e-3, t_end=40e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=900.0,
            threads=8, inflow_turbulence=0.05),
     Preset("paper", dx=0.05e-3, t_end=100e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=1800.0,

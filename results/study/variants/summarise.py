@@ -6,7 +6,8 @@ Each run folder holds what `sphstudy run` wrote (CASE.nc, CASE.json, CASE.png; t
 committed). This writes FOLDER/summary.json with the campaign's own per-case analysis
 (workflow/scripts/analyse_case.py, the same code as rule analyse_case) and variants.csv beside
 this script: one line per run with its spacing, scheme, cost and the quantities of Table 3 and
-Figs. 7-8.
+Figs. 7-8. A folder whose probe file is gone (a clone holds only the committed summaries) keeps
+its line, rebuilt from its summary.json.
 """
 
 import csv
@@ -26,7 +27,7 @@ from sphstudy.atomizer.gas_quality import gas_quality  # noqa: E402
 COLUMNS = ("run", "case", "scheme", "riemann_dissipation", "dx_mm", "t_end_ms", "analysed_ms", "mode_table3", "mode_experiment",
            "mode_paper_simulation", "symmetry", "f_peak_hz", "f_resolution_hz", "mode_symmetric_share",
            "one_segment_f_peak_hz", "one_segment_f_resolution_hz", "one_segment_symmetry", "one_segment_mode",
-           "wave_speed_m_s", "wavelength_mm",
+           "wave_speed_m_s", "wavelength_mm", "one_segment_wave_speed_m_s", "one_segment_wavelength_mm",
            "pod_f_hz", "core_length_median_D_l", "core_length_p10_D_l", "core_length_p90_D_l",
            "coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak", "particles", "steps", "wall_min",
            "particle_steps_per_s", "status")
@@ -49,6 +50,8 @@ def row(folder: Path, summary: dict, scheme: str, riemann: float) -> dict:
         "mode_symmetric_share": summary["mode_symmetric_share"],
         **{f"one_segment_{k}": summary["one_segment"][k] for k in ("f_peak_hz", "f_resolution_hz", "symmetry", "mode")},
         "wave_speed_m_s": summary["wave_speed_m_s"], "wavelength_mm": mm(summary["wavelength_m"]),
+        "one_segment_wave_speed_m_s": summary["one_segment"]["wave_speed_m_s"],
+        "one_segment_wavelength_mm": mm(summary["one_segment"]["wavelength_m"]),
         "pod_f_hz": summary["pod_f_hz"], "core_length_median_D_l": summary["core_length_median_D_l"],
         "core_length_p10_D_l": in_d(summary["core_length_p10_m"]), "core_length_p90_D_l": in_d(summary["core_length_p90_m"]),
         "coflow_rms_uv_over_Ug": round(summary["gas_quality"]["coflow_rms_uv_over_Ug"], 4),
@@ -59,8 +62,19 @@ def row(folder: Path, summary: dict, scheme: str, riemann: float) -> dict:
     }
 
 
+def riemann_of_earlier_lines() -> dict:
+    """The Riemann coefficient of each run already in variants.csv: summaries written before it
+    was stored in them lack it."""
+    if not (HERE / "variants.csv").exists():
+        return {}
+    with open(HERE / "variants.csv", newline="") as handle:
+        return {r["run"]: float(r["riemann_dissipation"]) for r in csv.DictReader(handle) if r["riemann_dissipation"]}
+
+
 def main() -> int:
     rows = []
+    earlier_riemann = riemann_of_earlier_lines()
+    analysed = set()
     for probes in sorted(HERE.glob("*/*.nc")):
         if probes.name.endswith(("_particles.nc", ".partial.nc")):
             continue
@@ -72,6 +86,7 @@ def main() -> int:
             numerics = json.loads(dataset.attrs["parameters_json"]).get("numerics", {})
             riemann = float(numerics.get("riemann_dissipation", 0.0))
         summary["scheme"] = scheme
+        summary["riemann_dissipation"] = riemann
         # The paper's way (one FFT over the record, resolution 1 / record): beside the campaign's
         # Welch estimate of 4 segments, whose resolution is 4 times coarser.
         with xr.open_dataset(probes) as dataset:
@@ -81,9 +96,21 @@ def main() -> int:
         # The gas's quality over the whole record after 1 ms (sphstudy gas-quality, issue 12's measures).
         summary["gas_quality"] = gas_quality(folder, case, t_from=1e-3)
         summary["one_segment"] = {k: one[k] for k in ("f_peak_hz", "f_resolution_hz", "phase_rad", "symmetry", "mode",
-                                                      "wave_speed_m_s", "wavelength_m")}
+                                                      "wave_speed_m_s", "wavelength_m", "peak_resolved")}
+        if not one["peak_resolved"]:
+            # A peak within two bins of 0 Hz is the record's drift: no frequency, phase or wave
+            # speed of the jet (as the campaign's analyse_case leaves them empty).
+            summary["one_segment"].update(dict.fromkeys(("f_peak_hz", "phase_rad", "wave_speed_m_s", "wavelength_m")))
         (folder / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
         rows.append(row(folder, summary, scheme, riemann))
+        analysed.add(folder)
+    for stored in sorted(HERE.glob("*/summary.json")):
+        if stored.parent in analysed:
+            continue
+        summary = json.loads(stored.read_text())
+        riemann = summary.get("riemann_dissipation", earlier_riemann.get(stored.parent.name))
+        rows.append(row(stored.parent, summary, summary["scheme"], riemann))
+    rows.sort(key=lambda r: r["run"])
     # A run that blew up leaves its partial probe file and, beside it, the message (blowup.txt,
     # copied from the run's output): one line saying so.
     for message in sorted(HERE.glob("*/blowup.txt")):
