@@ -73,12 +73,10 @@ def main() -> int:
             dx = [as_float(r["dx_mm"]) for r in rows]
             y = [as_float(r[key]) for r in rows]
             if key.startswith("one_segment_"):
-                # A peak within two bins of 0 Hz is the record's drift, not a frequency of the
-                # jet (the analysis leaves its symmetry undetermined): drawn at the axis' foot.
-                unresolved = [r["one_segment_symmetry"] == "undetermined" for r in rows]
-                y = [float("nan") if u else v for u, v in zip(unresolved, y)]
-                for d, u in zip(dx, unresolved):
-                    if u:
+                # summarise.py leaves the frequency and wave speed of a peak within two bins of
+                # 0 Hz (the record's drift) empty: said at the axis' foot.
+                for d, v in zip(dx, y):
+                    if v != v:
                         ax.annotate("no resolved peak", (d, 0.02), xycoords=("data", "axes fraction"),
                                     ha="center", fontsize=7, color="tab:blue")
             if error == "core":
@@ -88,8 +86,6 @@ def main() -> int:
                 yerr = [as_float(r[error]) for r in rows]
             else:
                 yerr = None
-            if yerr is not None and not error == "core":
-                yerr = [float("nan") if v != v else e for v, e in zip(y, yerr)]
             ax.errorbar(dx, y, yerr=yerr, fmt=marker, capsize=3, label=name)
         ax.plot(second["dx_mm"], second[key], "o", mfc="none", color="tab:blue",
                 label="quiet, a second realisation")

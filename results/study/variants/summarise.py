@@ -62,18 +62,8 @@ def row(folder: Path, summary: dict, scheme: str, riemann: float) -> dict:
     }
 
 
-def riemann_of_earlier_lines() -> dict:
-    """The Riemann coefficient of each run already in variants.csv: summaries written before it
-    was stored in them lack it."""
-    if not (HERE / "variants.csv").exists():
-        return {}
-    with open(HERE / "variants.csv", newline="") as handle:
-        return {r["run"]: float(r["riemann_dissipation"]) for r in csv.DictReader(handle) if r["riemann_dissipation"]}
-
-
 def main() -> int:
     rows = []
-    earlier_riemann = riemann_of_earlier_lines()
     analysed = set()
     for probes in sorted(HERE.glob("*/*.nc")):
         if probes.name.endswith(("_particles.nc", ".partial.nc")):
@@ -108,8 +98,7 @@ def main() -> int:
         if stored.parent in analysed:
             continue
         summary = json.loads(stored.read_text())
-        riemann = summary.get("riemann_dissipation", earlier_riemann.get(stored.parent.name))
-        rows.append(row(stored.parent, summary, summary["scheme"], riemann))
+        rows.append(row(stored.parent, summary, summary["scheme"], summary["riemann_dissipation"]))
     rows.sort(key=lambda r: r["run"])
     # A run that blew up leaves its partial probe file and, beside it, the message (blowup.txt,
     # copied from the run's output): one line saying so.
