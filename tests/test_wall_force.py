@@ -86,11 +86,11 @@ def test_the_confined_cylinder_drag_at_a_coarse_resolution():
     """Schaefer & Turek's 2D-1 at 8 particles across D, 4 s (the ramp and 3 s of flow)."""
     r = cylinder.run(n=8, threads=1, t_end=4.0)
     cd = r.extra["drag_coefficient"]
-    # Measured 5.687 with the case's transport velocity, 1.9 % above the benchmark's 5.58 (1.0-1.7 %
-    # at N = 10-30 over 6 s, README: the confined cylinder; 5.717, +2.4 %, with shifting), with a
-    # standard error of about 1 % from the particles' acoustic noise: the tolerance is the
-    # larger offset plus two standard errors.
-    assert cd == pytest.approx(cylinder.CD_REFERENCE, rel=0.045)
+    # Measured 5.582 with the case's transport velocity and no background pressure, with a
+    # standard error of 0.080 (1.4 %) from the particles' acoustic noise; at N = 10-20 over 6 s
+    # C_D is 1.0-1.2 % high (README: the confined cylinder). The tolerance is that offset plus
+    # two standard errors. (A quarter of rho U_m^2, the default before: 5.687, +1.9 %.)
+    assert cd == pytest.approx(cylinder.CD_REFERENCE, rel=0.04)
     # Most of the drag at Re = 20 is pressure drag (the benchmark's own split is not quoted;
     # measured 65 % here at n = 10-20): both parts must be there.
     assert 0.5 < r.extra["drag_coefficient_pressure_part"] / cd < 0.8

@@ -3,7 +3,9 @@ duration, printed as one JSON line for cylinder_variants.jsonl (the drag history
 
     python results/open_flow/cylinder_variants.py N VARIANT [T_END [P_BACK]]    # e.g. 15 tvf1 6 1.0
 
-P_BACK is the background pressure over rho U_m^2 (default: the case's 0.25).
+P_BACK is the background pressure over rho U_m^2 (default 0.25, the case's until stop 30, which its
+records without a P_BACK ran at; the case's own is now 0). A VARIANT `tvfF`
+not listed below is the transport velocity with the factor F (e.g. tvf0.1: p_b = 0.1 rho0 c^2).
 """
 
 import dataclasses
@@ -25,8 +27,10 @@ VARIANTS = {
 }
 
 n, name = int(sys.argv[1]), sys.argv[2]
+if name not in VARIANTS and name.startswith("tvf"):
+    VARIANTS[name] = Numerics(viscosity="morris1997", transport_velocity=float(name[3:]))
 t_end = float(sys.argv[3]) if len(sys.argv) > 3 else cylinder.T_END
-p_back = (float(sys.argv[4]) * cylinder.RHO0 * cylinder.U_MAX**2 if len(sys.argv) > 4 else cylinder.P_BACK)
+p_back = (float(sys.argv[4]) * cylinder.RHO0 * cylinder.U_MAX**2 if len(sys.argv) > 4 else cylinder.P_BACK_BEFORE)
 command = f"python results/open_flow/cylinder_variants.py {' '.join(sys.argv[1:])}"
 try:
     result = cylinder.run(n=n, threads=1, numerics=VARIANTS[name], t_end=t_end,

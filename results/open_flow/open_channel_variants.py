@@ -4,7 +4,8 @@
 
 VARIANT is `default` (the case as `sphstudy validate open_channel` runs it), `p_back0` and
 `p_back1` (no background pressure, one dynamic pressure rho U_b^2 instead of a quarter),
-`no_shifting`, `tvf1` (the transport velocity, F = 1, instead of shifting), `morris` (Morris et
+`no_shifting`, `tvf1` (the transport velocity, F = 1, instead of shifting), `tvf1_p_back0` (the
+same with no background pressure in the momentum, as Adami et al. 2013), `morris` (Morris et
 al.'s viscous operator with the case's shifting) or `mach0.3` (only the first pulse, with the
 inlet at Mach 0.3, where the mass-flux inlet and the impulsive piston differ by 24 %). SAMPLES
 (default 200) is the number of snapshots over the second half: another number is another
@@ -25,6 +26,7 @@ VARIANTS = {
     "p_back1": {"p_back_over_dynamic": 1.0},
     "no_shifting": {"numerics": Numerics()},
     "tvf1": {"numerics": Numerics(transport_velocity=1.0)},
+    "tvf1_p_back0": {"numerics": Numerics(transport_velocity=1.0), "p_back_over_dynamic": 0.0},
     "morris": {"numerics": Numerics(shifting=2.0, viscosity="morris1997")},
 }
 

@@ -53,9 +53,17 @@ U_MEAN = 2.0 * U_MAX / 3.0
 RHO0, NU = 1.0, 1e-3
 MU = RHO0 * NU
 C = 10.0 * U_MAX
-#: A quarter of rho U_m^2, as in open_channel: the background pressure's term times the lattice's
-#: residue acts on the body too, and p_back D is of the size of the drag itself.
-P_BACK = 0.25 * RHO0 * U_MAX**2
+#: No background pressure in the momentum, as in Adami, Hu & Adams 2013: the transport velocity
+#: holds the lattice with its own p_b = rho0 c^2, and the background pressure's term of Eq. 9
+#: times the lattice's residue acts on the flow as a drag that shortens the wake. With the
+#: transport velocity at N = 10, 15, 20 the recirculation length is 0.073, 0.080, 0.077 m at
+#: p_back = 0 against 0.060, 0.074, 0.072 m at a quarter of rho U_m^2 (the default before) and
+#: 0.062 m at N = 15 with rho U_m^2; C_D 5.63-5.65 at both
+#: (results/open_flow/cylinder_momentum_balance/runs.jsonl). Shifting (SHIFTING_NUMERICS) ran at a
+#: quarter of rho U_m^2 and above only.
+P_BACK = 0.0
+#: The background pressure the records before stop 30 ran at (a quarter of rho U_m^2).
+P_BACK_BEFORE = 0.25 * RHO0 * U_MAX**2
 RAMP_TIME = 1.0  # [s]: three acoustic crossings of the channel's length, L / c = 0.33 s
 T_END = 6.0  # [s]: 12 convective times D / U_mean; the drag's settling is measured (`run`)
 #: Morris' viscous operator: on the Taylor-Green vortex the paper's Eq. 7 decays 16-17 % too fast
@@ -63,7 +71,7 @@ T_END = 6.0  # [s]: 12 convective times D / U_mean; the drag's settling is measu
 #: transport velocity (F = 1) regularises the particles: with it C_D is 1.0-1.9 % high at
 #: N = 8-30 by the wall force and agrees with a momentum balance to 0.4-0.8 %, and N = 30 runs
 #: (results/open_flow/cylinder_momentum_balance/runs.jsonl). Shifting A = 2, the default before,
-#: gave 2.4-3.1 % and blew up at N = 30 at this p_back.
+#: gave 2.4-3.1 % and blew up at N = 30 at a quarter of rho U_m^2.
 DEFAULT_NUMERICS = Numerics(viscosity="morris1997", transport_velocity=1.0)
 #: The former default, kept for the records that name it.
 SHIFTING_NUMERICS = Numerics(viscosity="morris1997", shifting=2.0)

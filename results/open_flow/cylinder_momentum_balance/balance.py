@@ -5,7 +5,8 @@ a rectangle around the cylinder, away from every wall, instead of from the wall 
     python -P results/open_flow/cylinder_momentum_balance/balance.py N VARIANT [P_BACK]   # e.g. 15 default
 
 VARIANT is `default` (shifting A = 2, the case's default until stop 28) or `tvf1` (the transport velocity, F = 1, in its
-place); P_BACK is the background pressure over rho U_m^2 (default: the case's 0.25).
+place); P_BACK is the background pressure over rho U_m^2 (default 0.25, the case's until stop 30, which
+the records without a P_BACK ran at; the case's own is now 0).
 
 For a steady flow the force of the fluid on the body is the flux of momentum through any surface
 S that encloses it and no other wall,
@@ -134,7 +135,7 @@ def transport_stress_on_body(sim, body: np.ndarray) -> np.ndarray:
 
 def main():
     n, name = int(sys.argv[1]), sys.argv[2]
-    p_back = float(sys.argv[3]) * cylinder.RHO0 * cylinder.U_MAX**2 if len(sys.argv) > 3 else cylinder.P_BACK
+    p_back = float(sys.argv[3]) * cylinder.RHO0 * cylinder.U_MAX**2 if len(sys.argv) > 3 else cylinder.P_BACK_BEFORE
     dx = cylinder.D / n
     corners = [np.array(c) for c in ((X0, Y0), (X1, Y0), (X1, Y1), (X0, Y1))]
     normals = [(0.0, -1.0), (1.0, 0.0), (0.0, 1.0), (-1.0, 0.0)]
