@@ -68,7 +68,12 @@ PRESETS = {p.name: p for p in (
     # 1.65e10 particle-steps, about 2.7 h at that rate (the 0.15 mm preset of before was sized
     # from 0.4 ms of the scheme without the Riemann dissipation on a faster day: 4.5 M/s). Images
     # at 10 kHz give POD 200 frames in 20 ms (the camera's 1200 Hz would give 24).
-    Preset("study", dx=0.2e-3, t_end=20e-3, sample_rate=20e3, frame_rate=10e3, checkpoint_interval=600.0),
+    # 0.2025 mm, not 0.2: every region sits on one lattice, so a duct holds a whole number of
+    # rows and its walls act half a spacing beyond them. At 0.2 mm the gas slots' walls (1.1
+    # and 2.7 mm from the axis) fall on lattice rows and the 1.6 mm slot holds 7 rows, 1.4 mm:
+    # the inflow keeps the flow rate, so the gas left 14 % faster. At 0.2025 mm every duct of
+    # both nozzles is within 1.3 % of its width (results/open_flow/exit_peak/slot_widths.py).
+    Preset("study", dx=0.2025e-3, t_end=20e-3, sample_rate=20e3, frame_rate=10e3, checkpoint_interval=600.0),
     Preset("quick", dx=0.1e-3, t_end=40e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=900.0,
            threads=8, inflow_turbulence=0.05),
     Preset("paper", dx=0.05e-3, t_end=100e-3, sample_rate=20e3, frame_rate=1200.0, checkpoint_interval=1800.0,

@@ -30,6 +30,7 @@ import numpy as np
 from .. import __version__
 from ..cases.table import CASES, FLUIDS, NOZZLES
 from ..config import KIND_CODES
+from .duct_widths import duct_widths, width_warning
 from .inflow_turbulence import InflowTurbulence
 from .presets import Preset
 from .recorder import Recorder
@@ -97,6 +98,7 @@ class AtomizerRun:
             raise RunError(f"--scheme: {exc}") from None
         self.built: AtomizerScene = build_atomizer_scene(case, preset.dx, numerics=numerics, scheme=sch)
         self.ramp_time = self.built.ramp_time
+        self.duct_widths = duct_widths(self.built)
         c = self.built.case
         self.is_liquid_case = c.liquid is not None
         nz = NOZZLES[c.nozzle]
@@ -266,6 +268,9 @@ class AtomizerRun:
         from ..simulation import NumericalBlowUp, Simulation
 
         check_output_dir(self.out)
+        warning = width_warning(self.duct_widths, self.built.dx)
+        if warning:
+            print(f"sphstudy run: warning: {warning}", file=sys.stderr)
         self.t0 = time.perf_counter()
         self.wall_before = 0.0
         sim, k0 = None, 0
@@ -349,7 +354,8 @@ class AtomizerRun:
                 "particle_steps_per_s": sim.steps * 0.5 * (self.n_particles_start + sim.n_particles) / max(wall, 1e-9),
                 "samples": len(times), "frames": len(self.recorder.data["frame_time"]),
                 "mass_balance": balance, "inflow_rate_kg_per_m_s": rates,
-                "phases": [p.name for p in self.built.scene.phases], "fingerprint": self.fingerprint()}
+                "phases": [p.name for p in self.built.scene.phases],
+                "duct_widths": [w.as_dict() for w in self.duct_widths], "fingerprint": self.fingerprint()}
 
     def _write_dataset(self, path: Path, status: str, extra: dict | None = None) -> None:
         if len(self.recorder.data["time"]) < 1:
