@@ -5,7 +5,7 @@
 # most one checkpoint interval (600 s) and the same command goes on from there.
 # (The lock is a file of its own: sed -i replaces the queue file, and a lock on it would go too.)
 #
-#   bash results/study/run_lanes.sh AL2M5 PL4                  # the preset's 0.2 mm, one lane of 2 threads
+#   bash results/study/run_lanes.sh AL2M5 PL4                  # the preset's 0.2025 mm, one lane of 2 threads
 #   LANES=2 THREADS=1 bash results/study/run_lanes.sh PL4 PL8   # two cases at once, 1 thread each
 #   DX=0.0003 OUT=results/dx0.3mm/study LANES=2 THREADS=1 bash results/study/run_lanes.sh PG6
 #

@@ -56,9 +56,9 @@ C = 10.0 * U_MAX
 #: No background pressure in the momentum, as in Adami, Hu & Adams 2013: the transport velocity
 #: holds the lattice with its own p_b = rho0 c^2, and the background pressure's term of Eq. 9
 #: times the lattice's residue acts on the flow as a drag that shortens the wake. With the
-#: transport velocity at N = 10, 15, 20 the recirculation length is 0.073, 0.080, 0.077 m at
-#: p_back = 0 against 0.060, 0.074, 0.072 m at a quarter of rho U_m^2 (the default before) and
-#: 0.062 m at N = 15 with rho U_m^2; C_D 5.63-5.65 at both
+#: transport velocity at N = 10, 15, 20, 30 the recirculation length is 0.073, 0.080, 0.077,
+#: 0.079 m at p_back = 0 against 0.060, 0.074, 0.072, 0.076 m at a quarter of rho U_m^2 (the
+#: default before) and 0.062 m at N = 15 with rho U_m^2; C_D 5.63-5.67 at both
 #: (results/open_flow/cylinder_momentum_balance/runs.jsonl). Shifting (SHIFTING_NUMERICS) ran at a
 #: quarter of rho U_m^2 and above only.
 P_BACK = 0.0
