@@ -1,6 +1,7 @@
 """The ducts' widths on the particle lattice (sphstudy.atomizer.duct_widths), against a count of
 lattice rows made here from the nozzle's dimensions alone, and the study preset's spacing."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -9,6 +10,8 @@ import pytest
 from sphstudy.atomizer.duct_widths import duct_widths, width_warning
 from sphstudy.atomizer.presets import preset
 from sphstudy.atomizer.scene import build_atomizer_scene
+from sphstudy.atomizer.schemes import DEFAULT_SCHEME, scheme
+from sphstudy.config import KIND_CODES
 from sphstudy.cases.table import NOZZLES
 
 
@@ -65,3 +68,45 @@ def test_the_study_preset_realises_every_duct_of_both_nozzles():
         # (0.2025 mm: 10 and 8 rows).
         assert all(abs(w.ratio - 1) < 0.013 for w in widths), widths
         assert width_warning(widths, dx) is None
+
+
+def _inflow_rows(built, duct_name: str):
+    """(row n, mean prescribed u) of a duct's inflow buffer, row by row across it."""
+    sc = built.scene
+    group = next(g for g, d in built.duct_of_group.items() if d.name == duct_name)
+    duct = next(d for d in built.geometry.ducts if d.name == duct_name)
+    buffer = (np.asarray(sc.kind) == KIND_CODES["inflow"]) & (np.asarray(sc.group) == group)
+    _, n = duct.local(sc.positions[buffer])
+    rows = np.round((n - n.min()) / sc.dx).astype(int)
+    u_buffer = sc.wall_velocity[buffer, 0]
+    u = np.array([u_buffer[rows == k].mean() for k in range(rows.max() + 1)])
+    return n.min() + sc.dx * np.arange(rows.max() + 1), u
+
+
+@pytest.mark.parametrize("case", ["PG6", "AG6"])
+def test_the_inflow_profile_on_the_lattice_is_symmetric_about_its_rows(case):
+    """At 0.2025 mm the parallel slot's 8 rows sit 0.0875 mm off the nozzle's walls: the nozzle's
+    1/7-power profile, evaluated on those rows, is lopsided (its inner row at 0.56 of the peak, its
+    outer at 0.80; AG6's straight section alike). Evaluated between the lattice's walls, half a
+    spacing beyond the outer rows, the rows mirror each other; both carry the slot's flow rate (the centre value is scaled to it).
+    Both are built and compared here; the option is not the default (Scheme.inflow_profile_on_lattice)."""
+    dx = 2.025e-4
+    sch = scheme(DEFAULT_SCHEME)
+    nominal = build_atomizer_scene(case, dx, scheme=sch)
+    on_lattice = build_atomizer_scene(case, dx, scheme=dataclasses.replace(sch, inflow_profile_on_lattice=True))
+    n0, u0 = _inflow_rows(nominal, "gas_top")
+    n1, u1 = _inflow_rows(on_lattice, "gas_top")
+    assert np.array_equal(n0, n1)
+    # Mirror rows agree to rounding with the option, and differ by over a tenth of the peak without it.
+    assert np.max(np.abs(u1 - u1[::-1])) < 1e-9 * u1.max()
+    assert abs(u0[0] - u0[-1]) > 0.1 * u0.max()  # 0.24 (PG6) and 0.13 (AG6) of it, measured
+    # The same flow rate per unit depth through the buffer, sum u dx; the nozzle's U_g H_g to
+    # within what the inlet's length in whole spacings allows (the scene scales the centre value
+    # over its inlet section, dx / length = 0.9 %; 0.34 % and 0.07 % measured).
+    duct = next(d for d in nominal.geometry.ducts if d.name == "gas_top")
+    assert u1.sum() == pytest.approx(u0.sum(), rel=1e-9)
+    assert u0.sum() * dx == pytest.approx(duct.bulk_velocity * duct.width, rel=dx / duct.length)
+    # The outer rows sit half a spacing inside the lattice's walls, the middle two half a spacing
+    # off its centre line: for R rows (even) their ratio on the 1/7 law is (1 / (R - 1))^(1/7).
+    assert len(u1) % 2 == 0
+    assert u1[0] / u1.max() == pytest.approx((1.0 / (len(u1) - 1)) ** (1 / 7), rel=1e-9)

@@ -112,6 +112,8 @@ def test_bad_scheme_is_refused(capsys):
         Scheme("x", SCHEMES["quiet"].numerics, outlet="pressure", ramp_crossings=-1.0)
     with pytest.raises(ValueError, match=r"Scheme.p_back_over_dynamic = 0 is out of range: allowed \(0, 100\]"):
         Scheme("x", SCHEMES["quiet"].numerics, outlet="pressure", ramp_crossings=1.0, p_back_over_dynamic=0)
+    with pytest.raises(ValueError, match=r"Scheme.inflow_profile_on_lattice = 1: allowed True or False"):
+        dataclasses.replace(SCHEMES["quiet"], inflow_profile_on_lattice=1)
     assert math.isclose(SCHEMES["quiet"].crossing_time(34e-3), 1e-4)
     capsys.readouterr()
     assert main(["run", "PG6", "--p-back-over-dynamic", "-1"]) == 2
@@ -189,3 +191,23 @@ def test_shifting_leaves_the_exit_outlet_and_interface_bands_alone(tmp_path):
     record = AtomizerRun("AG6", p, tmp_path, progress=False, scheme="quiet_shifting").run()
     assert record["t_end_s"] == pytest.approx(0.5e-3)
     assert record["mass_balance"]["relative_residual_max"] < 1e-12
+
+
+def test_a_scheme_option_changes_the_run_fingerprint_only_when_set(tmp_path):
+    """A checkpoint is resumed only by the run that wrote it (its fingerprint). An option added to
+    the scheme after long runs had started is left out of the fingerprint at its default, so
+    their checkpoints still resume; set, it makes another run. The reference is the record of a
+    study run written before Scheme.inflow_profile_on_lattice existed."""
+    import json
+    from pathlib import Path
+
+    from sphstudy.atomizer.presets import preset
+    from sphstudy.atomizer.run import AtomizerRun
+
+    record = Path(__file__).resolve().parents[1] / "results/study/variants/PL6_quiet_dx0.2mm/PL6.json"
+    before = json.loads(record.read_text())["fingerprint"]
+    p = preset("study").replace(dx=2e-4)
+    assert AtomizerRun("PL6", p, tmp_path, progress=False, scheme="quiet").fingerprint() == before
+    on = AtomizerRun("PL6", p, tmp_path, progress=False,
+                     scheme=dataclasses.replace(SCHEMES["quiet"], inflow_profile_on_lattice=True))
+    assert on.fingerprint() != before

@@ -57,6 +57,11 @@ class Duct:
     normal_sign: float = 1.0  # -1 mirrors the duct's lattice (the lower duct of a pair)
     x_stop: float = 0.0  # downstream end in x [m] (the face, or the start of an exit section)
     exit_section: "Duct | None" = None  # an inclined last section (same group), from x_stop to 0
+    # Where the velocity profile has its walls, in n: from profile_n0 over profile_width (0: the
+    # duct's own 0 and width). A scene sets them to the walls its lattice realises
+    # (Scheme.inflow_profile_on_lattice); the duct's band, and so its particles, stay the nozzle's.
+    profile_n0: float = 0.0
+    profile_width: float = 0.0
 
     @property
     def normal(self) -> np.ndarray:
@@ -93,7 +98,8 @@ class Duct:
 
     def velocity_shape(self, n: np.ndarray) -> np.ndarray:
         """Profile / its centre value at n (0 at the walls)."""
-        xi = np.clip(np.asarray(n) / self.width, 0.0, 1.0)
+        width = self.profile_width if self.profile_width > 0 else self.width
+        xi = np.clip((np.asarray(n) - self.profile_n0) / width, 0.0, 1.0)
         if self.profile == "uniform":
             return np.ones_like(xi)
         if self.profile == "parabolic":

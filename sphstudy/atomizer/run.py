@@ -58,6 +58,8 @@ class CheckpointError(Exception):
 #: resumes (riemann_dissipation = 0 is the former physics, and the switch then does nothing),
 #: and counted once set.
 OPTIONS_ADDED_OFF = {"riemann_dissipation": 0.0, "riemann_switch": True}
+#: The same for the scheme's options.
+SCHEME_OPTIONS_ADDED_OFF = {"inflow_profile_on_lattice": False}
 
 
 def _atomic_write(path: Path, write) -> None:
@@ -132,7 +134,9 @@ class AtomizerRun:
             fields = dataclasses.asdict(numerics)
             return {k: v for k, v in fields.items() if not (k in OPTIONS_ADDED_OFF and v == OPTIONS_ADDED_OFF[k])}
 
-        scheme = {**dataclasses.asdict(self.built.scheme), "numerics": without_added_off(self.built.scheme.numerics)}
+        scheme = {k: v for k, v in dataclasses.asdict(self.built.scheme).items()
+                  if not (k in SCHEME_OPTIONS_ADDED_OFF and v == SCHEME_OPTIONS_ADDED_OFF[k])}
+        scheme["numerics"] = without_added_off(self.built.scheme.numerics)
         params = {"case": self.case, "preset": dataclasses.asdict(self.preset), "version": __version__,
                   "numerics": without_added_off(self.built.scene.numerics), "scheme": scheme}
         params["preset"].pop("threads")

@@ -167,6 +167,11 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
         d = _duct_particles(duct, dx, support, buffer_len)
         fluid = d["kind"] == KIND_CODES["fluid"]
         inlet = fluid & (d["pos"][:, 0] < duct.x_stop)
+        if sch.inflow_profile_on_lattice and duct.profile == "power7":
+            # The no-slip walls act half a spacing beyond the outermost rows (README: duct widths).
+            _, n_rows = duct.local(d["pos"][inlet])
+            duct = dataclasses.replace(duct, profile_n0=float(n_rows.min()) - 0.5 * dx,
+                                       profile_width=float(n_rows.max() - n_rows.min()) + dx)
         if duct.profile == "parabolic":
             # The centre plane of a laminar pipe flow: u = 2 U (1 - r^2 / R^2).
             u_c = 2.0 * duct.bulk_velocity

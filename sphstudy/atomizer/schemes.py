@@ -49,6 +49,13 @@ class Scheme:
     # measured on the mixing layer, whose growth rate rises towards the theory with p_back, and on
     # the atomizer below.
     p_back_over_dynamic: float = 1.0
+    # The gas inflow's 1/7-power profile between the walls the lattice realises (half a spacing
+    # beyond the duct's outermost rows of particles) instead of the nozzle's. A slot that does not
+    # hold a whole number of rows sits off-centre on the lattice (at 0.2025 mm the parallel slot's
+    # rows span 1.114-2.531 mm, the slot 1.1-2.7 mm), and the nozzle's profile then starts its
+    # inner row at 0.56 of the peak and its outer one at 0.80, which the duct's flow evens out.
+    # Off by default: measured with results/open_flow/exit_peak/exit_profiles.py only.
+    inflow_profile_on_lattice: bool = False
 
     def __post_init__(self) -> None:
         if self.outlet not in OUTLETS:
@@ -61,6 +68,8 @@ class Scheme:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 100):
                 raise ValueError(f"Scheme.{name} = {v!r} is out of range: allowed [0, 100]")
+        if not isinstance(self.inflow_profile_on_lattice, bool):
+            raise ValueError(f"Scheme.inflow_profile_on_lattice = {self.inflow_profile_on_lattice!r}: allowed True or False")
         if self.outlet == "characteristic" and not self.outlet_relax_crossings > 0:
             raise ValueError("Scheme.outlet_relax_crossings must be > 0 with the characteristic outlet: "
                              f"allowed (0, 100], got {self.outlet_relax_crossings!r}")
