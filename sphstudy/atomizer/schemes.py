@@ -54,7 +54,8 @@ class Scheme:
     # hold a whole number of rows sits off-centre on the lattice (at 0.2025 mm the parallel slot's
     # rows span 1.114-2.531 mm, the slot 1.1-2.7 mm), and the nozzle's profile then starts its
     # inner row at 0.56 of the peak and its outer one at 0.80, which the duct's flow evens out.
-    # Off by default: measured with results/open_flow/exit_peak/exit_profiles.py only.
+    # Off by default: on PG6 at 0.2025 mm it left the exit peak as it was (0.868 of 8/7 U_g on the
+    # LDA line either way; the duct forgets its inflow's shape within 10 mm; README, duct widths).
     inflow_profile_on_lattice: bool = False
 
     def __post_init__(self) -> None:
