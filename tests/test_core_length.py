@@ -17,7 +17,7 @@ import xarray as xr
 
 from sphstudy.analysis import analyze, write_plots
 from sphstudy.analysis.core_length import liquid_core_length
-from sphstudy.analysis.plots import plot_frame_strip
+from sphstudy.analysis.plots import frames_nearest, plot_frame_strip
 
 PIXEL_M = 143e-6  # the camera pixel of `sphstudy run`
 N_ROWS, N_COLS = 70, 140  # its 10 mm x 20 mm window
@@ -206,6 +206,29 @@ def test_plot_frame_strip_writes_a_png(tmp_path):
     assert few.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with pytest.raises(ValueError, match="n_frames"):
         plot_frame_strip(frames(core(10)), tmp_path / "none.png", n_frames=0)
+
+
+def test_frames_nearest_picks_the_frame_of_each_time_asked_for():
+    record = frames(*(core(10 + k) for k in range(6)))["image"]  # frames at k / FPS
+    asked_s = np.array([2.4, 0.4, 4.6, 5.45]) / FPS  # in any order, off the frame times
+    # The nearest frame, found another way: the frame number is the time in frame steps, rounded.
+    assert frames_nearest(record, asked_s).tolist() == np.rint(asked_s * FPS).astype(int).tolist() == [2, 0, 5, 5]
+    for outside_s in (-0.6 / FPS, 5.6 / FPS):  # beyond half a frame step outside the record
+        with pytest.raises(ValueError, match="outside the frames' record"):
+            frames_nearest(record, [1 / FPS, outside_s])
+    with pytest.raises(ValueError, match="times_s"):
+        frames_nearest(record, [])
+
+
+def test_plot_frame_strip_draws_the_frames_at_the_times_asked_for(tmp_path):
+    record = frames(*(core(10 + 10 * k) for k in range(6)))
+    path = plot_frame_strip(record, tmp_path / "cycle.png", times_s=[1 / FPS, 2 / FPS, 3 / FPS])
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # Three panels drawn: the figure is shorter than one of all six frames.
+    every = plot_frame_strip(record, tmp_path / "all.png", n_frames=6)
+    from matplotlib.image import imread
+
+    assert imread(path).shape[0] < imread(every).shape[0]
 
 
 def test_write_plots_includes_the_frame_strip(tmp_path):

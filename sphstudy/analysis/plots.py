@@ -7,6 +7,7 @@ switched under the caller's feet, and nothing is left in pyplot's figure list.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -84,19 +85,45 @@ def plot_pod(pod: xr.Dataset, path: str | Path, n_shown: int = 4) -> Path:
     return Path(path)
 
 
+def frames_nearest(image: xr.DataArray, times_s: Sequence[float]) -> np.ndarray:
+    """Indices of the frames nearest ``times_s`` (seconds), in the order given.
+
+    A time more than half a frame step outside the record is an error naming it and the
+    record's span, rather than a silent repeat of the first or last frame.
+    """
+    if "frame_time" not in image.coords:
+        raise ValueError("times_s needs the record's frame_time coordinate, and this image has none")
+    frame_time = np.asarray(image["frame_time"].values, dtype=float)
+    wanted = np.atleast_1d(np.asarray(times_s, dtype=float))
+    if wanted.size == 0 or not np.all(np.isfinite(wanted)):
+        raise ValueError(f"times_s must be one or more finite times in seconds, got {times_s!r}")
+    half_step = 0.5 * (frame_time[-1] - frame_time[0]) / max(frame_time.size - 1, 1)
+    outside = (wanted < frame_time[0] - half_step) | (wanted > frame_time[-1] + half_step)
+    if outside.any():
+        raise ValueError(
+            f"times_s: {wanted[outside][0]:.6g} s lies outside the frames' record, "
+            f"{frame_time[0]:.6g} s to {frame_time[-1]:.6g} s"
+        )
+    return np.abs(frame_time[None, :] - wanted[:, None]).argmin(axis=1)
+
+
 def plot_frame_strip(
     dataset: xr.Dataset | xr.DataArray,
     path: str | Path,
     n_frames: int = 8,
     *,
+    times_s: Sequence[float] | None = None,
     threshold: float = DEFAULT_THRESHOLD,
     liquid_diameter_m: float = LIQUID_DIAMETER_M,
 ) -> Path:
-    """``n_frames`` evenly spaced liquid-presence frames, one above the other (the paper's Fig. 7).
+    """Liquid-presence frames, one above the other (the paper's Fig. 7).
 
-    Grey scale from gas (white) to liquid (black), x downstream and y across, both in mm at
-    equal scale, the frame time in ms above each panel and the liquid-core length of each
-    frame (:func:`~sphstudy.analysis.core_length.liquid_core_length` with ``threshold`` and
+    ``n_frames`` evenly spaced over the record, or, with ``times_s``, the frame nearest each of
+    those times (:func:`frames_nearest`): consecutive frames over one period show the time
+    series of one cycle, as the paper's Fig. 7 does.  Grey scale from gas (white) to liquid
+    (black), x downstream and y across, both in mm at equal scale, the frame time in ms above
+    each panel and the liquid-core length of each frame
+    (:func:`~sphstudy.analysis.core_length.liquid_core_length` with ``threshold`` and
     ``liquid_diameter_m``) as a vertical line.  Fewer frames are drawn if fewer exist.
     """
     if isinstance(n_frames, bool) or not isinstance(n_frames, (int, np.integer)) or n_frames < 1:
@@ -104,7 +131,10 @@ def plot_frame_strip(
     image = camera_image(dataset)
     if image.sizes["frame"] == 0:
         raise ValueError("no frame to draw: the image record is empty")
-    shown = np.unique(np.linspace(0, image.sizes["frame"] - 1, min(n_frames, image.sizes["frame"])).round().astype(int))
+    if times_s is None:
+        shown = np.unique(np.linspace(0, image.sizes["frame"] - 1, min(n_frames, image.sizes["frame"])).round().astype(int))
+    else:
+        shown = frames_nearest(image, times_s)
     image = image.isel(frame=shown)
     core_mm = liquid_core_length(image, threshold, liquid_diameter_m=liquid_diameter_m)["core_length"].values * 1e3
     x_m, y_m, _ = pixel_centres(image)
