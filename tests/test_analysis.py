@@ -481,6 +481,36 @@ def test_record_without_a_resolved_peak_is_undetermined():
     assert result["mode_antisymmetric_share"] > 0.5  # the numbers stay; the verdict does not
 
 
+def silenced(ds, x_m, *, level=1e-4, seed=3):
+    """``ds`` with the probes at ``x_m`` left in gas: presence 0 plus round-off-sized noise."""
+    out = ds.copy(deep=True)
+    at = np.flatnonzero(np.isclose(out["probe_x"].values, x_m))
+    noise = level * np.random.default_rng(seed).random((out.sizes["time"], at.size))
+    out["liquid"][:, at] = noise
+    return out
+
+
+def test_probes_that_see_no_liquid_give_no_frequency():
+    # A jet thinner than the probes' offset: the reference pair at 2 D_l = 4 mm stays in gas.  Its
+    # spectrum is noise, and the 437 Hz wave at the other stations must not lend it a verdict.
+    jet = jet_dataset(n=370, f_hz=300.0)
+    heard = analyze(jet, start_up_s=0.0, segments_per_record=1)
+    assert heard["peak_resolved"] is True and heard["mode"] == "flapping"  # the control: the same jet, probes in it
+    silent = analyze(silenced(jet, 4e-3), start_up_s=0.0, segments_per_record=1)
+    assert silent["peak_resolved"] is False and silent["f_peak_hz"] is None
+    assert silent["mode"] == silent["symmetry"] == "undetermined" and silent["wave_speed_m_s"] is None
+    assert "see no liquid pass" in silent["undetermined_reason"]
+    assert "(4, 0.5) mm" in silent["undetermined_reason"] and "(4, -0.5) mm" in silent["undetermined_reason"]
+    # One silent probe of the pair is enough; a pair that sees a small but real signal is heard.
+    one = silenced(jet, 4e-3)
+    one["liquid"][:, 5] = jet["liquid"][:, 5]
+    reason = analyze(one, start_up_s=0.0, segments_per_record=1)["undetermined_reason"]
+    assert "sees no liquid pass" in reason and "(4, 0.5) mm" in reason and "(4, -0.5) mm" not in reason
+    faint = jet.copy(deep=True)
+    faint["liquid"][:] = 0.1 * jet["liquid"]  # presence RMS about 0.02: above MIN_PRESENCE_RMS
+    assert analyze(faint, start_up_s=0.0, segments_per_record=1)["mode"] == "flapping"
+
+
 def test_record_with_too_few_periods_is_undetermined():
     # One segment over 6.85 ms resolves the 437 Hz peak (146 Hz bins, 3 steps above 0 Hz), but
     # the record holds 3 periods of it: fewer than MIN_PERIODS = 4.

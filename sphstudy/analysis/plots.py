@@ -7,6 +7,7 @@ switched under the caller's feet, and nothing is left in pyplot's figure list.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -14,6 +15,7 @@ import numpy as np
 import xarray as xr
 
 from .core_length import DEFAULT_THRESHOLD, LIQUID_DIAMETER_M, camera_image, liquid_core_length, pixel_centres
+from .support import silent_probes_because
 
 
 def _figure(**kwargs):
@@ -22,8 +24,12 @@ def _figure(**kwargs):
     return Figure(**kwargs)
 
 
-def plot_spectrum(spectrum: xr.Dataset, path: str | Path, title: str = "") -> Path:
-    """|CSD| and coherence against frequency, the peak and its resolution marked."""
+def plot_spectrum(spectrum: xr.Dataset, path: str | Path, title: str = "", *, no_peak_because: str | None = None) -> Path:
+    """|CSD| and coherence against frequency, the peak and its resolution marked.
+
+    With ``no_peak_because`` (for example probes that see no liquid) no peak is marked, and the
+    reason is written across the plot instead.
+    """
     fig = _figure(figsize=(7, 5), layout="constrained")
     ax_csd, ax_coh = fig.subplots(2, 1, sharex=True)
     frequency = spectrum["frequency"].values[1:]  # skip 0 Hz: log axis, and it is detrended away
@@ -34,11 +40,15 @@ def plot_spectrum(spectrum: xr.Dataset, path: str | Path, title: str = "") -> Pa
     else:  # one FFT over the record: its coherence is 1 at every frequency by construction
         ax_coh.text(0.5, 0.5, "one segment: no coherence (it is 1 by construction)", ha="center", va="center",
                     transform=ax_coh.transAxes)
-    f_peak, df = spectrum.attrs["f_peak_hz"], spectrum.attrs["f_resolution_hz"]
-    for ax in (ax_csd, ax_coh):
-        ax.axvspan(f_peak - df, f_peak + df, color="tab:orange", alpha=0.25, label=f"f_p = {f_peak:.4g} ± {df:.2g} Hz")
+    if no_peak_because is None:
+        f_peak, df = spectrum.attrs["f_peak_hz"], spectrum.attrs["f_resolution_hz"]
+        for ax in (ax_csd, ax_coh):
+            ax.axvspan(f_peak - df, f_peak + df, color="tab:orange", alpha=0.25, label=f"f_p = {f_peak:.4g} ± {df:.2g} Hz")
+        ax_csd.legend()
+    else:
+        ax_csd.text(0.5, 0.5, "no peak: " + textwrap.fill(no_peak_because, 70), ha="center", va="center",
+                    transform=ax_csd.transAxes, fontsize=8, color="tab:red")
     ax_csd.set_ylabel("|CSD| (1/Hz)")
-    ax_csd.legend()
     ax_csd.set_title(title)
     ax_coh.set_ylabel("coherence")
     ax_coh.set_ylim(0, 1.05)
@@ -204,7 +214,9 @@ def write_plots(
     liquid = dataset["liquid"]
     spectral = dict(nperseg=nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
     spectrum = cross_spectrum(liquid.isel(probe=top), liquid.isel(probe=bottom), **spectral)
-    written = [plot_spectrum(spectrum, directory / "spectrum.png", f"cross-spectrum, probes {top} and {bottom}")]
+    silent = silent_probes_because(dataset, tuple(dict.fromkeys((top, bottom))))
+    written = [plot_spectrum(spectrum, directory / "spectrum.png", f"cross-spectrum, probes {top} and {bottom}",
+                             no_peak_because=silent)]
     if "u" in dataset:
         written.append(plot_profiles(velocity_profiles(dataset), directory / "profiles.png"))
     if "image" in dataset:

@@ -21,6 +21,7 @@ from .support import (
     default_start_up_s,
     discard_start_up,
     peak_is_resolved,
+    silent_probes_because,
     unsupported_because,
 )
 from .symmetry import (
@@ -125,6 +126,17 @@ def analyze(
         notes.append(f"wave speed: {exc}")
     reference = reference_probes(dataset, x_target_m, pairs, stations)
     liquid = dataset["liquid"]
+    silent = silent_probes_because(dataset, tuple(dict.fromkeys(reference)))
+    if silent is not None:
+        notes.append(f"frequency, symmetry, mode and wave speed undetermined: {silent}")
+        result.update(
+            dict.fromkeys(("f_peak_hz", "f_resolution_hz", "f_peak_over_next", "phase_rad", "phase_uncertainty_rad",
+                           "coherence", "mode_symmetric_share", "mode_antisymmetric_share", "mode_probe_x_m")),
+            reference_probes=list(reference), peak_resolved=False, undetermined_reason=silent,
+            symmetry="undetermined", mode="undetermined",
+        )
+        return _images_and_profiles(dataset, result, notes, stations=[], f_min_hz=f_min_hz, f_max_hz=f_max_hz,
+                                    segments_per_record=segments_per_record, liquid_diameter_m=liquid_diameter_m)
     spectrum = cross_spectrum(liquid.isel(probe=reference[0]), liquid.isel(probe=reference[1]), **spectral)
     result.update(
         f_peak_hz=spectrum.attrs["f_peak_hz"],
@@ -166,6 +178,15 @@ def analyze(
     else:
         notes.append("symmetry and mode: no top/bottom pair (same probe_x, probe_y of opposite sign)")
 
+    return _images_and_profiles(dataset, result, notes, stations=stations, f_min_hz=f_min_hz, f_max_hz=f_max_hz,
+                                segments_per_record=segments_per_record, liquid_diameter_m=liquid_diameter_m,
+                                spectral=spectral)
+
+
+def _images_and_profiles(dataset: xr.Dataset, result: dict, notes: list[str], *, stations: list[int],
+                         f_min_hz, f_max_hz, segments_per_record, liquid_diameter_m, spectral=None) -> dict:
+    """``result`` completed with the wave speed (at its ``f_peak_hz``, from ``stations``), the POD
+    and the liquid-core length of the images, and the LDA line's profiles."""
     result.update(
         wave_speed_m_s=None,
         wave_speed_uncertainty_m_s=None,

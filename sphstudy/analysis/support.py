@@ -12,6 +12,11 @@ drops the first ``start_up_s`` seconds and gives a mode or a symmetry only when 
   1 / (4 pi N) of itself, 2 % at N = 4, small beside the 25 % share that decides a mode; and
   fewer than 4 periods cannot show that the motion repeats at all.
 
+and its reference probes must see liquid pass: a presence RMS of at least ``MIN_PRESENCE_RMS``
+at each.  A jet thinner than the probes' offset (the angle nozzle squeezes L2 to under
+a millimetre) leaves them in gas; their spectrum is then round-off, flat to its last bin,
+whose "peak" is any bin.
+
 Otherwise ``symmetry`` and ``mode`` are ``"undetermined"`` and ``undetermined_reason`` says why.
 
 Default start-up (``default_start_up_s``): ``START_UP_CONVECTIVE_TIMES`` convective times of the
@@ -35,6 +40,10 @@ START_UP_CONVECTIVE_TIMES = 3.0
 MIN_PEAK_BINS = 2
 #: Periods of the peak the analysed record must hold.
 MIN_PERIODS = 4.0
+#: The least RMS of liquid presence (a volume fraction, 0-1) at which a probe sees liquid pass.
+#: One sample of presence 0.2 (a drop at the kernel's edge) in a study record's 370 samples
+#: alone gives an RMS of 0.2 / sqrt(370) = 0.010; a single full-liquid sample gives 0.05.
+MIN_PRESENCE_RMS = 0.01
 #: Fewer samples than this after the start-up: no spectrum is attempted (Welch's default
 #: segment is a quarter of the record and needs at least 2 samples).
 MIN_SAMPLES = 8
@@ -88,3 +97,22 @@ def unsupported_because(
 
 def _hz(value: float | None) -> str:
     return "none" if value is None else f"{value:.4g} Hz"
+
+
+def silent_probes_because(dataset: xr.Dataset, probes: tuple[int, ...],
+                          min_presence_rms: float = MIN_PRESENCE_RMS) -> str | None:
+    """Why ``probes`` of ``dataset`` (its ``liquid`` presence) support no spectrum, or None.
+
+    A probe whose presence RMS over the record is below ``min_presence_rms`` sees no liquid
+    pass (see the module's note).
+    """
+    rms = dataset["liquid"].isel(probe=list(probes)).std("time").values
+    quiet = [(int(k), float(r)) for k, r in zip(probes, rms) if not r >= min_presence_rms]
+    if not quiet:
+        return None
+    where = ", ".join(
+        f"{k} at (x, y) = ({float(dataset['probe_x'].values[k]) * 1e3:.3g}, "
+        f"{float(dataset['probe_y'].values[k]) * 1e3:.3g}) mm" for k, _ in quiet
+    )
+    return (f"reference probe {where} {'sees' if len(quiet) == 1 else 'see'} no liquid pass: presence RMS "
+            f"{', '.join(f'{r:.2g}' for _, r in quiet)}, below {min_presence_rms:g} (the jet does not reach {'it' if len(quiet) == 1 else 'them'})")
