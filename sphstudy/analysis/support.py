@@ -10,12 +10,11 @@ drops the first ``start_up_s`` seconds and gives a mode or a symmetry only when 
 * holds at least ``MIN_PERIODS`` periods of that peak.  The mode shares are variances over the
   record: over N periods and a fraction, the mean square of a sinusoid is off by up to
   1 / (4 pi N) of itself, 2 % at N = 4, small beside the 25 % share that decides a mode; and
-  fewer than 4 periods cannot show that the motion repeats at all.
-
-and its reference probes must see liquid pass: a presence RMS of at least ``MIN_PRESENCE_RMS``
-at each.  A jet thinner than the probes' offset (the angle nozzle squeezes L2 to under
-a millimetre) leaves them in gas; their spectrum is then round-off, flat to its last bin,
-whose "peak" is any bin.
+  fewer than 4 periods cannot show that the motion repeats at all;
+* is heard by its reference probes: a liquid-presence RMS of at least ``MIN_PRESENCE_RMS`` at
+  each.  A jet thinner than the probes' offset (the angle nozzle squeezes L2 to under a
+  millimetre) leaves them in gas; their spectrum is then round-off, flat to its last bin, whose
+  "peak" is any bin.
 
 Otherwise ``symmetry`` and ``mode`` are ``"undetermined"`` and ``undetermined_reason`` says why.
 
