@@ -9,8 +9,10 @@ pixels (143 um, 10 kHz) at x = 2, 4, 6 mm and y = +-0.3, +-0.5, +-1 mm after the
 gives, for each top/bottom pair, the RMS of each side, the peak of their cross-spectrum (one
 Hann-windowed FFT over the record, as the analysis does with --segments 1) and its phase (pi:
 sinusoidal, 0: varicose); and, per x, the band where the time-mean presence exceeds half its
-maximum (the jet's mean width).  An exploration, not yet an analysis option: pixels are not the
-kernel-interpolated probes, and the offsets are chosen by hand.
+maximum (the jet's mean width).  The exploration that led to the analysis option
+`sphstudy analyze --probes image-edge` (:mod:`sphstudy.analysis.edge_probes`), which places the
+pixel probes at the measured mean edge instead of offsets chosen by hand; pixels are not the
+kernel-interpolated probes.
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ PROG = "sphstudy analyze"
 #: Keys of the human-readable table, in order, with their units.
 TABLE_KEYS = (
     "f_peak_hz", "f_resolution_hz", "phase_rad", "phase_uncertainty_rad", "coherence", "symmetry",
-    "mode", "mode_symmetric_share", "mode_antisymmetric_share", "wave_speed_m_s",
+    "mode", "mode_symmetric_share", "mode_antisymmetric_share", "probe_source", "reference_probe_y_m", "wave_speed_m_s",
     "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz",
     "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
     "core_length_median_m", "core_length_median_D_l", "n_probes", "n_samples", "sampling_rate_hz", "record_length_s",
@@ -55,6 +55,11 @@ def build_parser() -> argparse.ArgumentParser:
         "no coherence), 4 the default",
     )  # fmt: skip
     parser.add_argument(
+        "--probes", choices=("auto", "record", "image-edge"), default="auto",
+        help="probes for the frequency, symmetry, mode and wave speed: the record's own, pixels of the images at "
+        "the jet's measured mean edge, or auto (default): the record's unless they see no liquid pass",
+    )  # fmt: skip
+    parser.add_argument(
         "--liquid-diameter", type=_positive_float, default=2e-3, metavar="M",
         help="liquid diameter D_l, metres (default 0.002); symmetry and mode use the pair nearest 2 D_l",
     )  # fmt: skip
@@ -77,21 +82,27 @@ def main(argv: list[str] | None = None) -> int:
     from .plots import write_plots
     from .schema import load_probes
     from .summary import analyze
+    from .edge_probes import PROBE_SOURCE as IMAGE_EDGE
+    from .edge_probes import edge_probes, segment_in_frames
     from .support import discard_start_up
 
     spectral = dict(nperseg=args.nperseg, f_min_hz=args.fmin, f_max_hz=args.fmax)
     try:
         dataset = load_probes(args.file, min_frequency_hz=args.fmin)
         result = analyze(dataset, liquid_diameter_m=args.liquid_diameter, start_up_s=args.start_up_s,
-                         segments_per_record=args.segments_per_record, **spectral)
+                         segments_per_record=args.segments_per_record, probes=args.probes, **spectral)
         if args.plots and result["reference_probes"] is None:
             result["notes"].append("plots: none written, no spectrum after the start-up")
         elif args.plots:  # of what was analysed: the record after the start-up
             reference = tuple(result["reference_probes"])
             analysed = discard_start_up(dataset, result["start_up_s"])
-            if args.segments_per_record is not None:
+            probe_set = analysed
+            if result["probe_source"] == IMAGE_EDGE:
+                probe_set = edge_probes(analysed)
+                spectral["nperseg"] = segment_in_frames(probe_set, analysed, args.nperseg, args.segments_per_record)
+            elif args.segments_per_record is not None:
                 spectral["nperseg"] = max(analysed.sizes["time"] // args.segments_per_record, 2)
-            written = write_plots(analysed, args.plots, reference_probes=reference,
+            written = write_plots(analysed, args.plots, reference_probes=reference, probe_set=probe_set,
                                   liquid_diameter_m=args.liquid_diameter, **spectral)
             result["plots"] = [str(path) for path in written]
     except (OSError, ValueError) as exc:  # bad input: ProbeSchemaError is a ValueError

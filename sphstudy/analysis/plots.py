@@ -197,10 +197,13 @@ def write_plots(
     f_min_hz: float | None = None,
     f_max_hz: float | None = None,
     liquid_diameter_m: float = LIQUID_DIAMETER_M,
+    probe_set: xr.Dataset | None = None,
 ) -> list[Path]:
     """Write every plot the (validated) Dataset allows into ``directory``; return the paths.
 
-    ``spectrum.png`` (cross-spectrum of ``reference_probes``), ``profiles.png``
+    ``spectrum.png`` (cross-spectrum of ``reference_probes`` of ``probe_set``, default the
+    dataset's own probes; :func:`sphstudy.analysis.edge_probes.edge_probes` for the images'),
+    ``profiles.png``
     (with u/v), ``pod_modes.png`` and ``frames.png`` (with images; the liquid core is
     measured with ``liquid_diameter_m`` as D_l, see :func:`plot_frame_strip`).
     """
@@ -211,12 +214,17 @@ def write_plots(
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     top, bottom = reference_probes
-    liquid = dataset["liquid"]
+    probes = dataset if probe_set is None else probe_set
+    liquid = probes["liquid"]
     spectral = dict(nperseg=nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
     spectrum = cross_spectrum(liquid.isel(probe=top), liquid.isel(probe=bottom), **spectral)
-    silent = silent_probes_because(dataset, tuple(dict.fromkeys((top, bottom))))
-    written = [plot_spectrum(spectrum, directory / "spectrum.png", f"cross-spectrum, probes {top} and {bottom}",
-                             no_peak_because=silent)]
+    silent = silent_probes_because(probes, tuple(dict.fromkeys((top, bottom))))
+    if probes.attrs.get("probe_source") == "image-edge":
+        x_mm, y_mm = (float(probes[name].values[top]) * 1e3 for name in ("probe_x", "probe_y"))
+        title = f"cross-spectrum, image pixels at the jet's mean edge, x = {x_mm:.3g} mm, y = +-{y_mm:.3g} mm"
+    else:
+        title = f"cross-spectrum, probes {top} and {bottom}"
+    written = [plot_spectrum(spectrum, directory / "spectrum.png", title, no_peak_because=silent)]
     if "u" in dataset:
         written.append(plot_profiles(velocity_profiles(dataset), directory / "profiles.png"))
     if "image" in dataset:

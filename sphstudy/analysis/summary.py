@@ -9,6 +9,8 @@ import numpy as np
 import xarray as xr
 
 from .core_length import liquid_core_length
+from .edge_probes import PROBE_SOURCE as IMAGE_EDGE
+from .edge_probes import edge_probes, segment_in_frames
 from .modes import MIN_SHARE, jet_mode
 from .pairing import line_stations, top_bottom_pairs
 from .pod import snapshot_pod
@@ -33,6 +35,9 @@ from .symmetry import (
 )
 from .waves import wave_speed
 
+#: Which probes the spectra, symmetry, mode and wave speed read (``probes`` of :func:`analyze`).
+PROBE_CHOICES = ("auto", "record", IMAGE_EDGE)
+
 #: Keys of the liquid-core length in the result of :func:`analyze`.
 CORE_LENGTH_KEYS = ("core_length_median_m", "core_length_p10_m", "core_length_p90_m", "core_length_median_D_l")
 
@@ -51,6 +56,7 @@ def analyze(
     start_up_s: float | None = None,
     min_periods: float = MIN_PERIODS,
     segments_per_record: int | None = None,
+    probes: str = "auto",
 ) -> dict:
     """Run every analysis the data allows and return plain Python values.
 
@@ -67,6 +73,13 @@ def analyze(
     ``"undetermined"``, with ``undetermined_reason``, when the rest has no resolved peak or
     holds fewer than ``min_periods`` periods of it (see :mod:`sphstudy.analysis.support`).
 
+    ``probes`` says which probes the frequency, symmetry, mode and wave speed are read from:
+    ``"record"``, the record's own; ``"image-edge"``, pixels of the images at the jet's measured
+    mean edge (:mod:`sphstudy.analysis.edge_probes`), at the ``probe_x`` of the record's pairs;
+    ``"auto"`` (default), the record's unless its reference probes see no liquid pass and the
+    record has images, then the image edge probes, with a note saying so.  ``probe_source``
+    says which were read and ``reference_probe_y_m`` where the reference pair sits.
+
     ``segments_per_record`` sets the Welch segment from the record left after the start-up
     instead of ``nperseg``: 1 is the paper's one FFT over it (resolution 1 / analysed length, no
     coherence: the phase alone decides the symmetry), 4 the default quarter-record segment
@@ -75,7 +88,7 @@ def analyze(
     Keys (units in the names): ``f_peak_hz``, ``f_resolution_hz``, ``phase_rad``,
     ``phase_uncertainty_rad``, ``coherence``, ``reference_probes``, ``symmetry``,
     ``mode``, ``mode_symmetric_share``, ``mode_antisymmetric_share``,
-    ``mode_probe_x_m``, ``wave_speed_m_s``, ``wave_speed_uncertainty_m_s``,
+    ``mode_probe_x_m``, ``probe_source``, ``reference_probe_y_m``, ``wave_speed_m_s``, ``wave_speed_uncertainty_m_s``,
     ``wavelength_m``, ``wavelength_uncertainty_m``, ``wave_station_x_m``,
     ``pod_f_hz``, ``pod_f_resolution_hz``, ``pod_wavelength_m``,
     ``pod_wavelength_uncertainty_m``, ``pod_energy_fraction``, the liquid-core length
@@ -93,6 +106,8 @@ def analyze(
             raise ValueError(f"segments_per_record must be a whole number >= 1, got {segments_per_record!r}")
         if nperseg is not None:
             raise ValueError("give nperseg or segments_per_record, not both")
+    if probes not in PROBE_CHOICES:
+        raise ValueError(f"probes must be one of {', '.join(PROBE_CHOICES)}, got {probes!r}")
     dataset = load_probes(source, min_frequency_hz=f_min_hz)
     spectral = dict(nperseg=nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
     x_target_m = downstream_diameters * liquid_diameter_m
@@ -108,6 +123,8 @@ def analyze(
         "record_length_s": record.sizes["time"] * dt,
         "start_up_s": float(start_up_s),
         "analysed_length_s": dataset.sizes["time"] * dt,
+        "probe_source": "record",
+        "reference_probe_y_m": None,
     }
 
     notes: list[str] = []  # why a quantity is None
@@ -125,8 +142,30 @@ def analyze(
         stations = []
         notes.append(f"wave speed: {exc}")
     reference = reference_probes(dataset, x_target_m, pairs, stations)
-    liquid = dataset["liquid"]
     silent = silent_probes_because(dataset, tuple(dict.fromkeys(reference)))
+    probe_set = dataset  # the probes the spectra read
+    if probes == IMAGE_EDGE or (probes == "auto" and silent is not None and "image" in dataset):
+        try:
+            probe_set = edge_probes(dataset)
+            if probe_set.sizes["time"] < MIN_SAMPLES:
+                raise ValueError(f"{probe_set.sizes['time']} frames after the start-up, fewer than {MIN_SAMPLES}")
+        except ValueError as exc:
+            if probes == IMAGE_EDGE:
+                raise
+            silent = f"{silent}; image edge probes: {exc}"
+        else:
+            if probes == "auto":
+                notes.append(f"probes: the record's see no liquid pass ({silent}); read from the images' pixels "
+                             f"at the jet's mean edge instead")
+            pairs = top_bottom_pairs(probe_set)
+            stations = [top for top, _ in pairs]  # same side, one per station, sorted by x
+            reference = reference_probes(probe_set, x_target_m, pairs, stations)
+            silent = silent_probes_because(probe_set, tuple(dict.fromkeys(reference)))
+            silent = None if silent is None else f"image edge probes: {silent}"
+            spectral["nperseg"] = segment_in_frames(probe_set, dataset, spectral["nperseg"], segments_per_record)
+            result["probe_source"] = IMAGE_EDGE
+    result["reference_probe_y_m"] = [float(probe_set["probe_y"].values[k]) for k in reference]
+    liquid = probe_set["liquid"]
     if silent is not None:
         notes.append(f"frequency, symmetry, mode and wave speed undetermined: {silent}")
         result.update(
@@ -152,19 +191,20 @@ def analyze(
         mode_antisymmetric_share=None,
         mode_probe_x_m=None,
     )
-    reason = unsupported_because(result["f_peak_hz"], result["f_resolution_hz"], result["analysed_length_s"],
-                                 min_periods=min_periods)
+    # The periods are counted in the series analysed: the frames' when the images' pixels are read.
+    analysed_s = probe_set.sizes["time"] * sampling_interval_s(probe_set["time"].values)
+    reason = unsupported_because(result["f_peak_hz"], result["f_resolution_hz"], analysed_s, min_periods=min_periods)
     result.update(peak_resolved=peak_is_resolved(result["f_peak_hz"], result["f_resolution_hz"]),
                   undetermined_reason=reason if pairs else None)
     if pairs:
         symmetry = pair_symmetry(
-            dataset,
+            probe_set,
             reference,
             max_phase_deviation_rad=max_phase_deviation_rad,
             min_coherence=min_coherence,
             **spectral,
         )
-        mode = jet_mode(dataset, reference, min_share=min_share)
+        mode = jet_mode(probe_set, reference, min_share=min_share)
         result.update(
             symmetry=symmetry.symmetry,
             mode=mode.mode,
@@ -180,13 +220,16 @@ def analyze(
 
     return _images_and_profiles(dataset, result, notes, stations=stations, f_min_hz=f_min_hz, f_max_hz=f_max_hz,
                                 segments_per_record=segments_per_record, liquid_diameter_m=liquid_diameter_m,
-                                spectral=spectral)
+                                spectral=spectral, probe_set=probe_set)
 
 
 def _images_and_profiles(dataset: xr.Dataset, result: dict, notes: list[str], *, stations: list[int],
-                         f_min_hz, f_max_hz, segments_per_record, liquid_diameter_m, spectral=None) -> dict:
-    """``result`` completed with the wave speed (at its ``f_peak_hz``, from ``stations``), the POD
-    and the liquid-core length of the images, and the LDA line's profiles."""
+                         f_min_hz, f_max_hz, segments_per_record, liquid_diameter_m, spectral=None,
+                         probe_set: xr.Dataset | None = None) -> dict:
+    """``result`` completed with the wave speed (at its ``f_peak_hz``, from ``stations`` of
+    ``probe_set``, default ``dataset``), the POD and the liquid-core length of the images, and
+    the LDA line's profiles."""
+    probe_set = dataset if probe_set is None else probe_set
     result.update(
         wave_speed_m_s=None,
         wave_speed_uncertainty_m_s=None,
@@ -196,7 +239,7 @@ def _images_and_profiles(dataset: xr.Dataset, result: dict, notes: list[str], *,
     )
     if len(stations) >= 2:
         try:
-            wave = wave_speed(dataset, f_hz=result["f_peak_hz"], stations=stations, **spectral)
+            wave = wave_speed(probe_set, f_hz=result["f_peak_hz"], stations=stations, **spectral)
         except ValueError as exc:  # e.g. no phase lag: report, keep the other results
             notes.append(f"wave speed: {exc}")
         else:

@@ -88,7 +88,8 @@ def unsupported_because(
         return (f"no resolved peak: {_hz(f_peak_hz)} is not more than {min_peak_bins} resolution steps "
                 f"({_hz(f_resolution_hz)} each) above 0 Hz")
     periods = f_peak_hz * analysed_length_s
-    if periods < min_periods:
+    # With one FFT over the record the peak bin k is k periods exactly; round-off must not lose one.
+    if periods < min_periods * (1 - 1e-9):
         return (f"the record after the start-up ({analysed_length_s:.4g} s) holds {periods:.3g} periods "
                 f"of the peak {f_peak_hz:.4g} Hz, fewer than {min_periods:g}")
     return None

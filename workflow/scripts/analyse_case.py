@@ -20,6 +20,7 @@ TABLE3_SPELLING = {"pulsating": "Puls.", "flapping": "Flap.", "Puls./Flap.": "Pu
 
 SPECTRAL_KEYS = (
     "f_peak_hz", "f_resolution_hz", "f_peak_over_next", "phase_rad", "coherence", "symmetry", "mode",
+    "probe_source", "reference_probe_y_m",
     "mode_symmetric_share",
     "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s", "wave_speed_uncertainty_m_s",
     "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m",

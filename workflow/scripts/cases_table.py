@@ -7,7 +7,7 @@ from pathlib import Path
 
 from sphstudy.report_tables import write_html_table
 
-COLUMNS = ("case", "nozzle", "liquid", "mdot_gas_kg_h", "U_gas_m_s", "mode_this_run", "symmetry",
+COLUMNS = ("case", "nozzle", "liquid", "mdot_gas_kg_h", "U_gas_m_s", "mode_this_run", "symmetry", "probe_source",
            "mode_symmetric_share", "f_peak_hz", "f_resolution_hz", "f_peak_over_next", "wave_speed_m_s", "wavelength_m", "pod_f_hz", "core_length_median_D_l", "u_mean_max_m_s", "u_rms_max_m_s",
            "coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak", "particles_change_in_window",
            "record_length_s", "analysed_length_s", "wall_time_s", "steps", "n_particles", "notes")
@@ -25,6 +25,7 @@ def case_row(summary: dict) -> dict:
         "U_gas_m_s": summary["U_gas_m_s"],
         "mode_this_run": summary["mode_table3"],
         "symmetry": summary["symmetry"],
+        "probe_source": summary.get("probe_source"),
         "mode_symmetric_share": summary["mode_symmetric_share"],
         "f_peak_hz": summary["f_peak_hz"],
         "f_resolution_hz": summary["f_resolution_hz"],

@@ -8,7 +8,7 @@ from pathlib import Path
 from sphstudy.report_tables import write_html_table
 
 COLUMNS = ("case", "mode_experiment", "mode_paper_simulation", "mode_this_run", "agreement_experiment",
-           "agreement_paper_simulation", "f_peak_hz", "f_resolution_hz", "symmetry", "undetermined_reason")
+           "agreement_paper_simulation", "f_peak_hz", "f_resolution_hz", "symmetry", "probe_source", "undetermined_reason")
 
 
 def agreement(observed: str | None, reference: str | None) -> str:
@@ -44,6 +44,7 @@ def table3_rows(summaries: list[dict]) -> list[dict]:
             "f_peak_hz": summary["f_peak_hz"],
             "f_resolution_hz": summary["f_resolution_hz"],
             "symmetry": summary["symmetry"],
+            "probe_source": summary.get("probe_source"),
             "undetermined_reason": summary.get("undetermined_reason"),
         })
     return rows
