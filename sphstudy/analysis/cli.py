@@ -132,6 +132,8 @@ def _format_value(value) -> str:
         return "n/a"
     if isinstance(value, float):
         return f"{value:.6g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_format_value(item) for item in value) + "]"
     return str(value)
 
 

@@ -221,7 +221,7 @@ def write_plots(
     silent = silent_probes_because(probes, tuple(dict.fromkeys((top, bottom))))
     if probes.attrs.get("probe_source") == "image-edge":
         x_mm, y_mm = (float(probes[name].values[top]) * 1e3 for name in ("probe_x", "probe_y"))
-        title = f"cross-spectrum, image pixels at the jet's mean edge, x = {x_mm:.3g} mm, y = +-{y_mm:.3g} mm"
+        title = f"cross-spectrum, pixels at the mean edge: x = {x_mm:.3g} mm, y = \u00b1{y_mm:.2g} mm"
     else:
         title = f"cross-spectrum, probes {top} and {bottom}"
     written = [plot_spectrum(spectrum, directory / "spectrum.png", title, no_peak_because=silent)]
