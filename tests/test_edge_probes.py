@@ -14,7 +14,7 @@ import pytest
 import xarray as xr
 
 from sphstudy.analysis import analyze
-from sphstudy.analysis.edge_probes import edge_probes, mean_edges
+from sphstudy.analysis.edge_probes import image_edge_probes, mean_edges
 from sphstudy.analysis.schema import validate_probes
 
 PIXEL_M = 143e-6
@@ -90,7 +90,7 @@ def test_a_sheet_the_record_misses_is_read_at_its_edge(half_width_m, sinuous, sy
 
 def test_the_measured_edge_is_the_half_width():
     for half_width_m in (0.25e-3, 0.6e-3):
-        probes = edge_probes(sheet(half_width_m, sinuous=True, noise=0.0))
+        probes = image_edge_probes(sheet(half_width_m, sinuous=True, noise=0.0))
         # Linear interpolation between pixel centres of the mean's arcsine-shaped fall: measured
         # up to 0.07 pixel off at these widths and stations; a tenth of a pixel bounds it.
         assert np.all(np.abs(probes["edge_top_y"].values - half_width_m) <= 0.1 * PIXEL_M)
@@ -130,4 +130,4 @@ def test_images_that_are_not_liquid_fractions_are_refused():
     with pytest.raises(ValueError, match="probes must be one of auto, record, image-edge"):
         analyze(ds, probes="pixels")
     with pytest.raises(ValueError, match=r"station x = 0.05 m lies outside the images"):
-        edge_probes(sheet(0.25e-3, sinuous=True), [0.05])
+        image_edge_probes(sheet(0.25e-3, sinuous=True), [0.05])

@@ -6,6 +6,8 @@ docs/analysis.md).  Function names differ from their module names on purpose
 so that re-exporting them here does not shadow the submodules.
 """
 
+from .edge_probes import image_edge_probes
+from .liquid_speed import dimotakis_speed, mean_liquid_speed
 from .modes import JetMode, jet_mode
 from .pairing import line_stations, nearest_pair, top_bottom_pairs
 from .plots import write_plots
@@ -26,10 +28,13 @@ __all__ = [
     "analyze",
     "cross_spectrum",
     "default_start_up_s",
+    "dimotakis_speed",
     "discard_start_up",
+    "image_edge_probes",
     "jet_mode",
     "line_stations",
     "load_probes",
+    "mean_liquid_speed",
     "nearest_pair",
     "pair_symmetry",
     "snapshot_pod",

@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     from .schema import load_probes
     from .summary import analyze
     from .edge_probes import PROBE_SOURCE as IMAGE_EDGE
-    from .edge_probes import edge_probes, segment_in_frames
+    from .edge_probes import image_edge_probes, segment_in_frames
     from .support import discard_start_up
 
     spectral = dict(nperseg=args.nperseg, f_min_hz=args.fmin, f_max_hz=args.fmax)
@@ -98,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
             analysed = discard_start_up(dataset, result["start_up_s"])
             probe_set = analysed
             if result["probe_source"] == IMAGE_EDGE:
-                probe_set = edge_probes(analysed)
+                probe_set = image_edge_probes(analysed)
                 spectral["nperseg"] = segment_in_frames(probe_set, analysed, args.nperseg, args.segments_per_record)
             elif args.segments_per_record is not None:
                 spectral["nperseg"] = max(analysed.sizes["time"] // args.segments_per_record, 2)

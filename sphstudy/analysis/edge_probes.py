@@ -64,7 +64,7 @@ def mean_edges(mean_presence: np.ndarray, y_m: np.ndarray, level: float = EDGE_L
     return crossing(low, low - 1), crossing(high, high + 1)
 
 
-def edge_probes(
+def image_edge_probes(
     dataset: xr.Dataset,
     stations_x_m: list[float] | None = None,
     *,

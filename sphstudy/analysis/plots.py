@@ -202,7 +202,7 @@ def write_plots(
     """Write every plot the (validated) Dataset allows into ``directory``; return the paths.
 
     ``spectrum.png`` (cross-spectrum of ``reference_probes`` of ``probe_set``, default the
-    dataset's own probes; :func:`sphstudy.analysis.edge_probes.edge_probes` for the images'),
+    dataset's own probes; :func:`sphstudy.analysis.edge_probes.image_edge_probes` for the images'),
     ``profiles.png``
     (with u/v), ``pod_modes.png`` and ``frames.png`` (with images; the liquid core is
     measured with ``liquid_diameter_m`` as D_l, see :func:`plot_frame_strip`).

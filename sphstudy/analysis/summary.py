@@ -10,7 +10,7 @@ import xarray as xr
 
 from .core_length import liquid_core_length
 from .edge_probes import PROBE_SOURCE as IMAGE_EDGE
-from .edge_probes import edge_probes, segment_in_frames
+from .edge_probes import image_edge_probes, segment_in_frames
 from .modes import MIN_SHARE, jet_mode
 from .pairing import line_stations, top_bottom_pairs
 from .pod import snapshot_pod
@@ -146,7 +146,7 @@ def analyze(
     probe_set = dataset  # the probes the spectra read
     if probes == IMAGE_EDGE or (probes == "auto" and silent is not None and "image" in dataset):
         try:
-            probe_set = edge_probes(dataset)
+            probe_set = image_edge_probes(dataset)
             if probe_set.sizes["time"] < MIN_SAMPLES:
                 raise ValueError(f"{probe_set.sizes['time']} frames after the start-up, fewer than {MIN_SAMPLES}")
         except ValueError as exc:
