@@ -10,10 +10,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from sphstudy.analysis import analyze, load_probes, velocity_profiles
-from sphstudy.analysis.support import MIN_PEAK_BINS, default_start_up_s
+from sphstudy.analysis import analyze, dimotakis_speed, load_probes, mean_liquid_speed, velocity_profiles
+from sphstudy.analysis.support import MIN_PEAK_BINS, default_start_up_s, discard_start_up
 from sphstudy.atomizer.gas_quality import gas_quality
-from sphstudy.cases.table import CASES, NOZZLES
+from sphstudy.cases.table import CASES, FLUIDS, NOZZLES
 
 #: The analysis reports "pulsating"/"flapping"/"Puls./Flap."; Table 3 abbreviates.
 TABLE3_SPELLING = {"pulsating": "Puls.", "flapping": "Flap.", "Puls./Flap.": "Puls./Flap."}
@@ -53,6 +53,26 @@ def profile_statistics(profiles) -> dict:
     return stats
 
 
+def liquid_speeds(dataset, info, start_up_s: float) -> dict:
+    """The liquid's mean speed from mass conservation at the probe pairs' stations, and Dimotakis'
+    convection speed (sphstudy.analysis.liquid_speed); ValueError when the record cannot give them."""
+    u_liquid = dataset.attrs.get("U_liquid_m_s")
+    if u_liquid is None or "image" not in dataset:
+        raise ValueError("the probe file has no images or no U_liquid_m_s attribute")
+    analysed = discard_start_up(dataset, start_up_s)
+    if analysed.sizes["frame"] == 0:
+        raise ValueError(f"no image frame after the start-up of {start_up_s:.4g} s")
+    mean = mean_liquid_speed(analysed, float(u_liquid) * NOZZLES[info.nozzle]["D_l"])
+    stations = sorted({float(x) for x in dataset["probe_x"].values})
+    speed = [float(mean["speed"].sel(x=x, method="nearest")) for x in stations]
+    return {
+        "liquid_speed_station_x_m": stations,
+        "liquid_speed_m_s": [v if np.isfinite(v) else None for v in speed],
+        "dimotakis_speed_m_s": dimotakis_speed(FLUIDS[info.liquid]["rho"], float(u_liquid), FLUIDS["Gas"]["rho"],
+                                               info.U_gas),
+    }
+
+
 def summarise(probes_path: str, record_path: str, case: str, spectrum_segments: int | None = None) -> dict:
     """The summary of one case: Table 2 inputs, analysis results (null where impossible), run cost.
 
@@ -77,6 +97,9 @@ def summarise(probes_path: str, record_path: str, case: str, spectrum_segments: 
         **{key: None for key in SPECTRAL_KEYS},
         **{key: None for key in SUPPORT_KEYS},
         "mode_table3": None,
+        "liquid_speed_station_x_m": None,
+        "liquid_speed_m_s": None,
+        "dimotakis_speed_m_s": None,
         "profiles": None,
         "profile_statistics": None,
         "gas_quality": None,
@@ -102,6 +125,11 @@ def summarise(probes_path: str, record_path: str, case: str, spectrum_segments: 
                     f"resolution steps ({resolution:.4g} Hz) above 0 Hz; frequency and wave speed left empty")
             # "undetermined" (the record after the start-up supports no verdict) has no Table 3 spelling.
             summary["mode_table3"] = TABLE3_SPELLING.get(result["mode"])
+        try:
+            summary.update(liquid_speeds(dataset, info, summary["start_up_s"] if summary["start_up_s"] is not None
+                                         else default_start_up_s(dataset.attrs)))
+        except ValueError as error:
+            summary["notes"].append(f"no liquid speed: {error}")
     if "u" in dataset:
         profiles = velocity_profiles(dataset)
         summary["profiles"] = {

@@ -8,9 +8,17 @@ from pathlib import Path
 from sphstudy.report_tables import write_html_table
 
 COLUMNS = ("case", "nozzle", "liquid", "mdot_gas_kg_h", "U_gas_m_s", "mode_this_run", "symmetry", "probe_source",
-           "mode_symmetric_share", "f_peak_hz", "f_resolution_hz", "f_peak_over_next", "wave_speed_m_s", "wavelength_m", "pod_f_hz", "core_length_median_D_l", "u_mean_max_m_s", "u_rms_max_m_s",
+           "mode_symmetric_share", "f_peak_hz", "f_resolution_hz", "f_peak_over_next", "wave_speed_m_s", "wavelength_m", "liquid_speed_2Dl_m_s", "dimotakis_speed_m_s", "pod_f_hz", "core_length_median_D_l", "u_mean_max_m_s", "u_rms_max_m_s",
            "coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak", "particles_change_in_window",
            "record_length_s", "analysed_length_s", "wall_time_s", "steps", "n_particles", "notes")
+
+
+def speed_at(summary: dict, x_m: float) -> float | None:
+    """The summary's mass-conservation liquid speed (m/s) at its station nearest ``x_m``, or None."""
+    stations, speeds = summary.get("liquid_speed_station_x_m"), summary.get("liquid_speed_m_s")
+    if not stations or not speeds:
+        return None
+    return speeds[min(range(len(stations)), key=lambda k: abs(stations[k] - x_m))]
 
 
 def case_row(summary: dict) -> dict:
@@ -32,6 +40,8 @@ def case_row(summary: dict) -> dict:
         "f_peak_over_next": summary.get("f_peak_over_next"),
         "wave_speed_m_s": summary["wave_speed_m_s"],
         "wavelength_m": summary["wavelength_m"],
+        "liquid_speed_2Dl_m_s": speed_at(summary, 2 * 2e-3),
+        "dimotakis_speed_m_s": summary.get("dimotakis_speed_m_s"),
         "pod_f_hz": summary["pod_f_hz"],
         "core_length_median_D_l": summary.get("core_length_median_D_l"),
         "u_mean_max_m_s": stats.get("u_mean_max_m_s"),
