@@ -28,6 +28,7 @@ import numpy as np
 import xarray as xr
 from scipy import ndimage
 
+from .schema import LIQUID_RANGE_TOL
 from .symmetry import LIQUID_DIAMETER_M
 
 #: Liquid volume fraction from which a pixel counts as liquid.
@@ -162,3 +163,13 @@ def camera_image(dataset: xr.Dataset | xr.DataArray) -> xr.DataArray:
         if not (math.isfinite(size) and size > 0):
             raise ValueError(f"image.{attr} must be a positive length in metres, got {size!r}")
     return image
+
+
+def liquid_fraction_frames(image: xr.DataArray, needed_by: str) -> np.ndarray:
+    """``image`` as a float array ``(frame, row, col)``, checked to hold liquid fractions in [0, 1]
+    (a camera's grey levels cannot be read as presence); ``needed_by`` names the analysis in the error."""
+    values = image.transpose("frame", "row", "col").values.astype(float)
+    low, high = (float(values.min()), float(values.max())) if values.size else (0.0, 0.0)
+    if low < -LIQUID_RANGE_TOL or high > 1 + LIQUID_RANGE_TOL:
+        raise ValueError(f"{needed_by} need images of liquid fraction in [0, 1]; these hold values in [{low:g}, {high:g}]")
+    return values

@@ -33,9 +33,9 @@ import math
 import numpy as np
 import xarray as xr
 
-from .core_length import camera_image, pixel_centres
+from .core_length import camera_image, liquid_fraction_frames, pixel_centres
 from .pairing import top_bottom_pairs
-from .schema import LIQUID_RANGE_TOL, sampling_interval_s
+from .schema import sampling_interval_s
 from .spectra import segment_for_share
 
 #: The mean edge is where the time-mean liquid fraction falls to this share of its maximum.
@@ -91,12 +91,7 @@ def image_edge_probes(
     image = camera_image(dataset)
     if "frame_time" not in image.coords:
         raise ValueError("image edge probes need the images' frame_time(frame), seconds")
-    values = image.transpose("frame", "row", "col").values.astype(float)
-    low, high = float(values.min()), float(values.max())
-    if low < -LIQUID_RANGE_TOL or high > 1 + LIQUID_RANGE_TOL:
-        raise ValueError(
-            f"image edge probes need images of liquid fraction in [0, 1]; these hold values in [{low:g}, {high:g}]"
-        )
+    values = liquid_fraction_frames(image, "image edge probes")
     x_m, y_m, _ = pixel_centres(image)
     order = np.argsort(y_m)
     values, y_m = values[:, order, :], y_m[order]

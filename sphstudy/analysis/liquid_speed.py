@@ -29,7 +29,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from .core_length import camera_image, pixel_centres
+from .core_length import camera_image, liquid_fraction_frames, pixel_centres
 
 
 def mean_liquid_speed(dataset: xr.Dataset, liquid_flux_m2_s: float) -> xr.Dataset:
@@ -43,10 +43,7 @@ def mean_liquid_speed(dataset: xr.Dataset, liquid_flux_m2_s: float) -> xr.Datase
     if not (math.isfinite(liquid_flux_m2_s) and liquid_flux_m2_s > 0):
         raise ValueError(f"liquid_flux_m2_s must be a positive flux per unit depth, m^2/s, got {liquid_flux_m2_s!r}")
     image = camera_image(dataset)
-    values = image.transpose("frame", "row", "col").values.astype(float)
-    if values.min() < -1e-6 or values.max() > 1 + 1e-6:
-        raise ValueError(f"the mean liquid speed needs images of liquid fraction in [0, 1]; these hold values in "
-                         f"[{values.min():g}, {values.max():g}]")
+    values = liquid_fraction_frames(image, "the mean liquid speed and cross-section")
     x_m, _, _ = pixel_centres(image)
     area_m = values.mean(axis=0).sum(axis=0) * float(image.attrs["pixel_size_y_m"])
     with np.errstate(divide="ignore"):
