@@ -614,6 +614,27 @@ def test_cli_json_and_plots(probe_file, tmp_path, capsys):
         assert (plots / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_the_pod_plot_shows_the_summarys_frequency(probe_file, tmp_path, capsys, monkeypatch):
+    """With --segments 1 the POD's spectra span the whole record: the plot's modes must carry the
+    frequency and resolution the summary prints, not those of the images' default segments."""
+    import sphstudy.analysis.plots as plots_module
+
+    drawn = {}
+    draw = plots_module.plot_pod
+
+    def draw_and_keep(pod, path, **kwargs):
+        drawn["pod"] = pod
+        return draw(pod, path, **kwargs)
+
+    monkeypatch.setattr(plots_module, "plot_pod", draw_and_keep)
+    assert main([str(probe_file), "--json", "--segments", "1", "--plots", str(tmp_path)]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert drawn["pod"].attrs["f_resolution_hz"] == pytest.approx(result["pod_f_resolution_hz"])
+    assert drawn["pod"]["peak_frequency"].values[0] == pytest.approx(result["pod_f_hz"])
+    default = snapshot_pod(xr.open_dataset(probe_file))
+    assert default.attrs["f_resolution_hz"] > 1.5 * result["pod_f_resolution_hz"]  # the two segmentations differ
+
+
 def test_cli_table(probe_file, capsys):
     assert main([str(probe_file)]) == 0
     out = capsys.readouterr().out

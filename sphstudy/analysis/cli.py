@@ -81,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from .plots import write_plots
     from .schema import load_probes
-    from .summary import analyze
+    from .summary import analyze, pod_segment
     from .edge_probes import PROBE_SOURCE as IMAGE_EDGE
     from .edge_probes import image_edge_probes, segment_in_frames
     from .support import discard_start_up
@@ -103,7 +103,8 @@ def main(argv: list[str] | None = None) -> int:
             elif args.segments_per_record is not None:
                 spectral["nperseg"] = max(analysed.sizes["time"] // args.segments_per_record, 2)
             written = write_plots(analysed, args.plots, reference_probes=reference, probe_set=probe_set,
-                                  liquid_diameter_m=args.liquid_diameter, **spectral)
+                                  liquid_diameter_m=args.liquid_diameter,
+                                  pod_nperseg=pod_segment(analysed, args.segments_per_record), **spectral)
             result["plots"] = [str(path) for path in written]
     except (OSError, ValueError) as exc:  # bad input: ProbeSchemaError is a ValueError
         print(f"{PROG}: error: {exc}", file=sys.stderr)

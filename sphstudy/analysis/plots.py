@@ -198,6 +198,7 @@ def write_plots(
     f_max_hz: float | None = None,
     liquid_diameter_m: float = LIQUID_DIAMETER_M,
     probe_set: xr.Dataset | None = None,
+    pod_nperseg: int | None = None,
 ) -> list[Path]:
     """Write every plot the (validated) Dataset allows into ``directory``; return the paths.
 
@@ -205,7 +206,9 @@ def write_plots(
     dataset's own probes; :func:`sphstudy.analysis.edge_probes.image_edge_probes` for the images'),
     ``profiles.png``
     (with u/v), ``pod_modes.png`` and ``frames.png`` (with images; the liquid core is
-    measured with ``liquid_diameter_m`` as D_l, see :func:`plot_frame_strip`).
+    measured with ``liquid_diameter_m`` as D_l, see :func:`plot_frame_strip`). ``pod_nperseg``
+    is the segment of the POD's spectra in frames, as the summary's (``nperseg`` counts probe
+    samples), so that each mode's title gives the frequency the summary reports.
     """
     from .pod import snapshot_pod
     from .profiles import velocity_profiles
@@ -228,7 +231,7 @@ def write_plots(
     if "u" in dataset:
         written.append(plot_profiles(velocity_profiles(dataset), directory / "profiles.png"))
     if "image" in dataset:
-        pod = snapshot_pod(dataset, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
+        pod = snapshot_pod(dataset, nperseg=pod_nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
         written.append(plot_pod(pod, directory / "pod_modes.png"))
         written.append(plot_frame_strip(dataset, directory / "frames.png", liquid_diameter_m=liquid_diameter_m))
     return written

@@ -42,6 +42,16 @@ PROBE_CHOICES = ("auto", "record", IMAGE_EDGE)
 CORE_LENGTH_KEYS = ("core_length_median_m", "core_length_p10_m", "core_length_p90_m", "core_length_median_D_l")
 
 
+
+def pod_segment(dataset: xr.Dataset, segments_per_record: int | None) -> int | None:
+    """The segment, in frames, of the POD's spectra: the images' default unless a share is given.
+
+    ``nperseg`` counts probe samples, not frames, so the image spectra keep their default unless
+    the segment is given as a share of the record, which applies to the frames as well.
+    """
+    frames = dataset.sizes.get("frame", 0)
+    return segment_for_share(frames, segments_per_record) if segments_per_record is not None and frames >= 2 else None
+
 def analyze(
     source: str | PathLike | xr.Dataset,
     *,
@@ -261,11 +271,7 @@ def _images_and_profiles(dataset: xr.Dataset, result: dict, notes: list[str], *,
         pod_energy_fraction=None,
     )
     if "image" in dataset:
-        # nperseg counts probe samples, not frames: the image spectra keep their default, unless the
-        # segment is given as a share of the record, which applies to the frames as well.
-        frames = dataset.sizes["frame"]
-        pod_nperseg = segment_for_share(frames, segments_per_record) if segments_per_record is not None and frames >= 2 else None
-        pod = snapshot_pod(dataset, nperseg=pod_nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
+        pod = snapshot_pod(dataset, nperseg=pod_segment(dataset, segments_per_record), f_min_hz=f_min_hz, f_max_hz=f_max_hz)
         result.update(
             pod_f_hz=float(pod["peak_frequency"].values[0]),
             pod_f_resolution_hz=pod.attrs["f_resolution_hz"],
