@@ -42,7 +42,6 @@ PROBE_CHOICES = ("auto", "record", IMAGE_EDGE)
 CORE_LENGTH_KEYS = ("core_length_median_m", "core_length_p10_m", "core_length_p90_m", "core_length_median_D_l")
 
 
-
 def pod_segment(dataset: xr.Dataset, segments_per_record: int | None) -> int | None:
     """The segment, in frames, of the POD's spectra: the images' default unless a share is given.
 
@@ -51,6 +50,7 @@ def pod_segment(dataset: xr.Dataset, segments_per_record: int | None) -> int | N
     """
     frames = dataset.sizes.get("frame", 0)
     return segment_for_share(frames, segments_per_record) if segments_per_record is not None and frames >= 2 else None
+
 
 def analyze(
     source: str | PathLike | xr.Dataset,
