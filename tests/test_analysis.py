@@ -27,7 +27,6 @@ from sphstudy.analysis import (
     cross_spectrum,
     jet_mode,
     line_stations,
-    load_probes,
     pair_symmetry,
     snapshot_pod,
     top_bottom_pairs,
@@ -642,6 +641,20 @@ def test_cli_table(probe_file, capsys):
     required = ("f_peak_hz", "f_resolution_hz", "phase_rad", "symmetry", "mode", "wave_speed_m_s", "wavelength_m")
     assert set(required) | {"pod_f_hz"} <= keys
     assert "sinusoidal" in out and "flapping" in out
+
+
+def test_cli_table_says_when_its_peak_does_not_count(tmp_path, capsys):
+    # The 300 Hz jet over 18.5 ms in four Welch segments: its "peak" is within 2 bins of 0 Hz, so the
+    # mode is undetermined; the table must say so beside the frequency it prints, and why.
+    path = tmp_path / "short.nc"
+    jet_dataset(n=370, f_hz=300.0).to_netcdf(path)
+    table = {}
+    for segments, expected in (("4", "False"), ("1", "True")):  # the control: one FFT resolves it
+        assert main([str(path), "--segments", segments]) == 0
+        table[segments] = dict(line.split(None, 1) for line in capsys.readouterr().out.splitlines())
+        assert table[segments]["peak_resolved"].strip() == expected
+    assert table["4"]["undetermined_reason"].startswith("no resolved peak")
+    assert table["4"]["mode"].strip() == "undetermined" and table["1"]["undetermined_reason"].strip() == "n/a"
 
 
 def test_cli_single_segment_gives_null_not_nan(probe_file, capsys):

@@ -54,6 +54,14 @@ def test_analysis_worked_example(tmp_path, monkeypatch, capsys):
         assert got[key] == pytest.approx(float(shown[key]), rel=1e-5), key
     for key in ("symmetry", "mode"):
         assert got[key] == shown[key].strip()
+    # The console shows what the command prints today: its keys in its order, none made up.
+    assert list(shown) == [line.split(None, 1)[0] for line in table_lines(got)]
+
+
+def table_lines(result):
+    from sphstudy.analysis.cli import format_table
+
+    return format_table(result).splitlines()
 
 
 def test_records_the_readme_cites_are_in_the_repository():

@@ -49,4 +49,6 @@ for case in sys.argv[1:]:
         x, y = record["pixel_x"].values, record["pixel_y"].values
         for x0 in CENTROID_X_M:
             column = mean_image[:, int(np.argmin(np.abs(x - x0)))]
+            if column.sum() <= 0.0:  # a gas-only case: no liquid to centre
+                continue
             print(f"  x = {x0 * 1e3:.0f} mm: liquid centroid y = {np.sum(column * y) / np.sum(column) * 1e3:+.3f} mm")

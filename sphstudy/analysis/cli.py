@@ -12,10 +12,13 @@ import sys
 
 PROG = "sphstudy analyze"
 
-#: Keys of the human-readable table, in order, with their units.
+#: Keys of the human-readable table, in order, with their units.  ``peak_resolved`` and
+#: ``undetermined_reason`` stand beside the peak so that a frequency the analysis does not count
+#: (too near 0 Hz, or from probes that see no liquid) is not read as a result: the wave speed
+#: printed below it is then the phase lags' at that frequency, not the waves'.
 TABLE_KEYS = (
-    "f_peak_hz", "f_resolution_hz", "phase_rad", "phase_uncertainty_rad", "coherence", "symmetry",
-    "mode", "mode_symmetric_share", "mode_antisymmetric_share", "probe_source", "reference_probe_y_m", "wave_speed_m_s",
+    "f_peak_hz", "f_resolution_hz", "peak_resolved", "phase_rad", "phase_uncertainty_rad", "coherence", "symmetry",
+    "mode", "undetermined_reason", "mode_symmetric_share", "mode_antisymmetric_share", "probe_source", "reference_probe_y_m", "wave_speed_m_s",
     "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "pod_f_hz",
     "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
     "core_length_median_m", "core_length_median_D_l", "n_probes", "n_samples", "sampling_rate_hz", "record_length_s",
