@@ -144,6 +144,22 @@ def test_pareto_front_is_the_set_of_non_dominated_runs():
         assert len(front) == len(expected)
 
 
+def test_fig8_says_how_far_each_peak_stands_out():
+    # A broadband spectrum's highest top (AL2M6 at the study preset: 1.05x the next) must not be
+    # drawn as the same kind of point as a clear peak (AL2M5: 3.2x); a case without one, no ratio.
+    fig8 = load_script("fig8_frequency")
+    summaries = {
+        case: {"mdot_gas_kg_h": mdot, "f_peak_hz": f, "f_resolution_hz": 54.0, "f_peak_over_next": ratio,
+               "mode_table3": None}
+        for case, mdot, f, ratio in (("AL2M4", 4, None, None), ("AL2M5", 5, 219.0, 3.2), ("AL2M6", 6, 914.0, 1.0525))
+    }
+    rows = fig8.panel_rows({"ANG, L2": ["AL2M4", "AL2M5", "AL2M6"]}, summaries)
+    assert [row["f_peak_over_next"] for row in rows] == [None, 3.2, 1.0525]
+    assert [fig8.point_label(row) for row in rows] == [
+        "AL2M4", "AL2M5 (3.20x)", "AL2M6 (1.05x)"]
+    assert set(fig8.COLUMNS) >= set(rows[0]), "every row key is a CSV column"
+
+
 @pytest.mark.parametrize("observed, reference, verdict", [
     ("Puls.", "Puls.", "yes"), ("Flap.", "Puls.", "no"), ("Puls./Flap.", "Flap.", "partial"),
     ("Flap.", "Puls./Flap.", "partial"), (None, "Puls.", "n/a"),

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-COLUMNS = ("panel", "case", "mdot_gas_kg_h", "f_peak_hz", "f_resolution_hz", "mode", "fit_slope_hz_per_kg_h",
+COLUMNS = ("panel", "case", "mdot_gas_kg_h", "f_peak_hz", "f_resolution_hz", "f_peak_over_next", "mode",
+           "fit_slope_hz_per_kg_h",
            "fit_intercept_hz", "wave_speed_m_s", "wave_speed_uncertainty_m_s", "wavelength_m",
            "wavelength_uncertainty_m")
 WAVE_KEYS = COLUMNS[-4:]
@@ -36,11 +37,19 @@ def panel_rows(panels: dict[str, list[str]], summaries: dict[str, dict]) -> list
             s = summaries[case]
             rows.append({"panel": panel, "case": case, "mdot_gas_kg_h": s["mdot_gas_kg_h"],
                          "f_peak_hz": s["f_peak_hz"], "f_resolution_hz": s["f_resolution_hz"],
+                         "f_peak_over_next": s.get("f_peak_over_next"),
                          "mode": s["mode_table3"],
                          "fit_slope_hz_per_kg_h": fit[0] if fit else None,
                          "fit_intercept_hz": fit[1] if fit else None,
                          **{key: s.get(key) for key in WAVE_KEYS}})
     return rows
+
+
+def point_label(row: dict) -> str:
+    """The case, and how far its peak stands above the spectrum's next one: a point whose peak is
+    barely the highest of a broadband spectrum (1.05x) is not the frequency a clear one (3x) is."""
+    ratio = row.get("f_peak_over_next")
+    return row["case"] if ratio is None else f"{row['case']} ({ratio:.2f}x)"
 
 
 def plot(rows: list[dict], panels: dict[str, list[str]], path: str, preset: str) -> None:
@@ -62,7 +71,7 @@ def plot(rows: list[dict], panels: dict[str, list[str]], path: str, preset: str)
             ax.errorbar([r["mdot_gas_kg_h"] for r in measured], [r["f_peak_hz"] for r in measured],
                         yerr=[r["f_resolution_hz"] for r in measured], fmt="s", capsize=4, label="simulation")
             for r in measured:
-                ax.annotate(r["case"], (r["mdot_gas_kg_h"], r["f_peak_hz"]), textcoords="offset points",
+                ax.annotate(point_label(r), (r["mdot_gas_kg_h"], r["f_peak_hz"]), textcoords="offset points",
                             xytext=(6, 6), fontsize="small")
         missing = [r for r in mine if r["f_peak_hz"] is None]
         for r in missing:  # on the flow axis still, so that a panel shows every case it should hold
@@ -78,7 +87,8 @@ def plot(rows: list[dict], panels: dict[str, list[str]], path: str, preset: str)
         if measured:
             ax.legend(fontsize="small")
     plot_wave(axes[-1], [r for r in rows if r["panel"] == next(iter(panels), None)], next(iter(panels), ""))
-    fig.suptitle(f"Fig. 8 analogue, preset {preset}: peak frequency of the liquid-presence cross-spectrum")
+    fig.suptitle(f"Fig. 8 analogue, preset {preset}: peak frequency of the liquid-presence cross-spectrum "
+                 "(beside each case, its peak's height over the next peak's)")
     fig.savefig(path, dpi=100)
 
 
