@@ -1,6 +1,6 @@
 """How fast the liquid leaves, read two ways from a run, and the convection speed the waves should have.
 
-    python -P results/study/liquid_speed.py PL6 AL2M5 PL4 PL8 contraction/PL6 > results/study/liquid_speed.txt
+    python -P results/study/liquid_speed.py PL6 AL2M5 PL4 PL8 AL2M4 AL2M6 contraction/PL6 > results/study/liquid_speed.txt
 
 For each case: the liquid's mean speed along the jet from mass conservation, U_l D_l / A(x)
 (:func:`sphstudy.analysis.liquid_speed.mean_liquid_speed`, over the frames after the start-up),
