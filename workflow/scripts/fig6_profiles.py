@@ -7,6 +7,9 @@ import json
 import sys
 from pathlib import Path
 
+from sphstudy.atomizer.gas_quality import SLOT_PEAK_OVER_BULK
+from sphstudy.cases.table import NOZZLES
+
 QUANTITIES = (("u_mean", "mean u (m/s)"), ("u_rms", "RMS u (m/s)"), ("v_mean", "mean v (m/s)"),
               ("v_rms", "RMS v (m/s)"))
 
@@ -24,7 +27,20 @@ def profile_rows(summaries: list[dict]) -> list[dict]:
     return rows
 
 
+def slot_profile(nozzle: str, U_gas: float, y_m):
+    """The slot's 1/7-power inflow profile at the nozzle face (u in m/s at y in m, 0 outside the
+    slot r_i < |y| < r_o), the reference for the jets' peak and width: its centre value is
+    8/7 U_g, its full width at half maximum 0.99 H_g."""
+    import numpy as np
+
+    geometry = NOZZLES[nozzle]
+    r_i = geometry["D_l"] / 2 + geometry["e_s"]
+    xi = np.clip((np.abs(np.asarray(y_m)) - r_i) / geometry["H_g"], 0.0, 1.0)
+    return SLOT_PEAK_OVER_BULK * U_gas * np.clip(1.0 - np.abs(2.0 * xi - 1.0), 0.0, 1.0) ** (1.0 / 7.0)
+
+
 def plot(summaries: list[dict], path: str, preset: str) -> None:
+    import numpy as np
     from matplotlib.figure import Figure  # no pyplot: no global state, no window
 
     nozzles = sorted({s["nozzle"] for s in summaries}, key=["PAR", "ANG"].index)
@@ -37,12 +53,22 @@ def plot(summaries: list[dict], path: str, preset: str) -> None:
                 continue
             y_mm = [y * 1e3 for y in profiles["line_y_m"]]
             label = f"{summary['case']} ({summary['mdot_gas_kg_h']:g} kg/h)"
-            for ax, (name, _) in zip(row, QUANTITIES):
-                ax.plot(profiles[f"{name}_m_s"], y_mm, "-", label=label)
+            lines = [ax.plot(profiles[f"{name}_m_s"], y_mm, "-", label=label)[0]
+                     for ax, (name, _) in zip(row, QUANTITIES)]
+            if nozzle == "PAR":  # the angle nozzle's slot is inclined: its face profile is not u's
+                y_face = np.linspace(-5e-3, 5e-3, 801)
+                u_face = slot_profile(nozzle, summary["U_gas_m_s"], y_face)
+                u_face[u_face == 0] = np.nan  # drawn inside the slots only
+                row[0].plot(u_face, y_face * 1e3, "--", lw=0.8,
+                            color=lines[0].get_color(), label=f"{summary['case']}: slot profile at the face")
+        geometry = NOZZLES[nozzle]
+        r_i, r_o = geometry["D_l"] / 2 + geometry["e_s"], geometry["D_g"] / 2
         for ax, (_, xlabel) in zip(row, QUANTITIES):
             ax.set_xlabel(xlabel)
             ax.axvline(0, color="0.8", lw=0.8)
-        row[0].set_ylabel(f"{nozzle} nozzle: y (mm)")
+            for sign in (1, -1):
+                ax.axhspan(sign * r_i * 1e3, sign * r_o * 1e3, color="0.93", zorder=0)
+        row[0].set_ylabel(f"{nozzle} nozzle: y (mm)\n(grey: the gas slots at the face)")
         row[0].legend(fontsize="small")
     fig.suptitle(f"Fig. 6 analogue, preset {preset}: LDA-line profiles of the gas-only cases")
     fig.savefig(path, dpi=100)
