@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from sphstudy.analysis.support import discard_start_up
+from sphstudy.analysis.support import default_start_up_s, discard_start_up
 
 STUDY = Path(__file__).parent
 SLOT_PEAK_OVER_BULK = 8.0 / 7.0
@@ -42,9 +42,14 @@ for case in sys.argv[1:]:
         print("  (no probe file here: the LDA record and the images are not read)")
         continue
     with xr.open_dataset(probe_file) as ds:
-        record = discard_start_up(ds.load(), summary["start_up_s"])
+        # A gas-only case's summary has no start-up of its own (no spectral analysis): the
+        # default the campaign's gas quality used.
+        start_up_s = summary["start_up_s"] if summary["start_up_s"] is not None else default_start_up_s(ds.attrs)
+        record = discard_start_up(ds.load(), start_up_s)
         u = record["u"].mean("time").values
         print(f"  LDA record after the start-up:  {sides(record['line_y'].values, u, reference)}")
+        if "image" not in record:
+            continue
         mean_image = record["image"].mean("frame").values
         x, y = record["pixel_x"].values, record["pixel_y"].values
         for x0 in CENTROID_X_M:
