@@ -108,3 +108,26 @@ def test_campaign_summary_says_why_a_record_has_no_gas_quality(tmp_path):
     summary = load_analyse_case().summarise(str(probes), str(record), "PG6")
     assert summary["gas_quality"] is None
     assert any(note.startswith("no gas quality: ") for note in summary["notes"]), summary["notes"]
+
+
+def test_campaign_summary_profiles_leave_out_the_start_up(tmp_path):
+    """Fig. 6 is averaged after the start-up has left: gas at rest on the LDA line for the first
+    1.47 ms (the analysis's start-up, 7 % of the record), then the built profile. The summary's
+    mean profile must peak at the built peak (the fluctuations average out over whole periods,
+    as in the gas-quality test: 1e-3); over the whole record it would be 7 % low (the control)."""
+    probes = run_file(tmp_path, "PG6")
+    start_up = 3 * 0.04 / CASES["PG6"].U_gas
+    with xr.open_dataset(probes) as ds:
+        record = ds.load()
+    at_rest = record["time"] < start_up
+    record["u"] = record["u"].where(~at_rest, 0.0)
+    probes.unlink()
+    record.to_netcdf(probes)
+    (tmp_path / "PG6.json").write_text("{}")
+    summary = load_analyse_case().summarise(str(probes), str(tmp_path / "PG6.json"), "PG6")
+    built_peak = PEAK_FRACTION * SLOT_PEAK_OVER_BULK * CASES["PG6"].U_gas
+    assert summary["profiles"]["t_from_s"] == pytest.approx(start_up)
+    assert max(summary["profiles"]["u_mean_m_s"]) == pytest.approx(built_peak, rel=1e-3)
+    assert summary["profile_statistics"]["jet_upper_u_peak_m_s"] == pytest.approx(built_peak, rel=1e-3)
+    whole_record = float(record["u"].mean("time").max())
+    assert whole_record < 0.95 * built_peak  # what the summary gave before it left the start-up out

@@ -327,40 +327,6 @@ def test_accuracy_study_tables_and_plots_a_sweep(tmp_path):
         assert (tmp_path / "results" / "accuracy" / f"{name}_pareto.png").stat().st_size > 0
 
 
-def test_jet_widths_on_the_lda_line_are_those_of_the_profile_drawn():
-    """Fig. 6's "their width": two Gaussian jets of known full width at half maximum
-    (2 sqrt(2 ln 2) sigma) on the LDA line's 0.125 mm points, the upper wider than the lower.
-    Linear interpolation between points errs by h^2 u'' / (8 u') at the half-maximum, 0.3 % of
-    sigma here (0.13 and 0.22 % of the widths measured), so they must come back to 0.5 %; the
-    peak is the line's point nearest the centre (within half a step, 0.0625 mm, 0.1 % below the
-    Gaussian's top). A third profile whose jets merge above half the peak on the axis (the
-    control) has no inner edge and no width."""
-    import xarray as xr
-
-    y = np.linspace(-5e-3, 5e-3, 81)
-    sigma_upper, sigma_lower, centre = 0.7e-3, 0.5e-3, 1.9e-3
-    fwhm = 2.0 * np.sqrt(2.0 * np.log(2.0))
-    u = 80.0 * np.exp(-0.5 * ((y - centre) / sigma_upper) ** 2) + 60.0 * np.exp(-0.5 * ((y + centre) / sigma_lower) ** 2)
-
-    def profiles(u_mean):
-        zero = np.zeros_like(y)
-        return xr.Dataset({name: ("line_y", values) for name, values in
-                           (("u_mean", u_mean), ("u_rms", zero), ("v_mean", zero), ("v_rms", zero))},
-                          coords={"line_y": y})
-
-    stats = load_script("analyse_case").profile_statistics(profiles(u))
-    assert stats["jet_upper_u_peak_m_s"] == pytest.approx(80.0, rel=0.002)
-    assert stats["jet_lower_u_peak_at_y_m"] == pytest.approx(-centre, abs=0.07e-3)
-    assert stats["jet_upper_fwhm_m"] == pytest.approx(fwhm * sigma_upper, rel=0.005)
-    assert stats["jet_lower_fwhm_m"] == pytest.approx(fwhm * sigma_lower, rel=0.005)
-    assert stats["jet_lower_half_max_inner_y_m"] == pytest.approx(-centre + 0.5 * fwhm * sigma_lower, rel=0.005)
-    assert stats["jet_upper_half_max_outer_y_m"] == pytest.approx(centre + 0.5 * fwhm * sigma_upper, rel=0.005)
-
-    merged = load_script("analyse_case").profile_statistics(profiles(u + 60.0 * np.exp(-0.5 * (y / 1.5e-3) ** 2)))
-    assert merged["jet_upper_half_max_inner_y_m"] is None and merged["jet_upper_fwhm_m"] is None
-    assert merged["jet_upper_half_max_outer_y_m"] is not None
-
-
 def test_fig6_draws_each_parallel_case_beside_its_slot_profile(tmp_path):
     """The reference the jets' peak and width are read against: the slot's 1/7-power profile at
     the face must carry the case's bulk speed U_g (its mean over the slot, by the trapezoidal rule

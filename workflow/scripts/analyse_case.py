@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 from sphstudy.analysis import analyze, dimotakis_speed, load_probes, mean_liquid_speed, velocity_profiles
+from sphstudy.analysis.profiles import profile_statistics
 from sphstudy.analysis.support import MIN_PEAK_BINS, default_start_up_s, discard_start_up
 from sphstudy.atomizer.gas_quality import gas_quality
 from sphstudy.cases.table import CASES, FLUIDS, NOZZLES
@@ -35,57 +36,6 @@ SUPPORT_KEYS = ("start_up_s", "analysed_length_s", "peak_resolved", "undetermine
 #: than MIN_PEAK_BINS resolution steps above 0 Hz: the "peak" is then the record length).
 FROM_THE_PEAK = ("f_peak_hz", "f_peak_over_next", "phase_rad", "coherence", "wave_speed_m_s",
                  "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m")
-
-
-def profile_statistics(profiles) -> dict:
-    """Headline numbers of the LDA-line profiles: the extrema Fig. 6 is read for."""
-    y_m = profiles["line_y"].values
-
-    def extreme(name, pick):
-        values = profiles[name].values
-        index = int(pick(values))
-        return float(values[index]), float(y_m[index])
-
-    stats = {}
-    for name, pick in (("u_mean", np.argmax), ("u_rms", np.argmax), ("v_mean", np.argmax), ("v_rms", np.argmax)):
-        stats[f"{name}_max_m_s"], stats[f"{name}_max_at_y_m"] = extreme(name, pick)
-    stats["v_mean_min_m_s"], stats["v_mean_min_at_y_m"] = extreme("v_mean", np.argmin)
-    for side, sign in (("upper", 1.0), ("lower", -1.0)):
-        stats.update({f"jet_{side}_{key}": value
-                      for key, value in jet_half_maximum(y_m, profiles["u_mean"].values, sign).items()})
-    return stats
-
-
-def jet_half_maximum(y_m: np.ndarray, u_mean: np.ndarray, sign: float) -> dict:
-    """One gas jet on the LDA line (y > 0 for sign +1, y < 0 for -1): its peak mean u, where it
-    is, and where the mean u has fallen to half the peak on its inner (axis) and outer side,
-    interpolated linearly between the line's points; the width between them is the jet's full
-    width at half maximum, to set beside the slot's H_g (a 1/7-power slot profile's is 0.99 H_g).
-    An edge the side of the line does not reach (the jets merged on the axis) is None."""
-    side = sign * y_m > 0
-    distance, u = sign * y_m[side], u_mean[side]
-    order = np.argsort(distance)
-    distance, u = distance[order], u[order]
-    peak = int(np.argmax(u))
-    half = 0.5 * u[peak]
-
-    def crossing(step: int) -> float | None:
-        index = peak
-        while 0 <= index + step < len(u):
-            if u[index + step] < half:
-                a, b = index, index + step
-                return float(distance[a] + (half - u[a]) * (distance[b] - distance[a]) / (u[b] - u[a]))
-            index += step
-        return None
-
-    inner, outer = crossing(-1), crossing(+1)
-    return {
-        "u_peak_m_s": float(u[peak]),
-        "u_peak_at_y_m": float(sign * distance[peak]),
-        "half_max_inner_y_m": None if inner is None else sign * inner,
-        "half_max_outer_y_m": None if outer is None else sign * outer,
-        "fwhm_m": None if inner is None or outer is None else outer - inner,
-    }
 
 
 def liquid_speeds(dataset, info, start_up_s: float) -> dict:
@@ -165,18 +115,26 @@ def summarise(probes_path: str, record_path: str, case: str, spectrum_segments: 
                                          else default_start_up_s(dataset.attrs)))
         except ValueError as error:
             summary["notes"].append(f"no liquid speed: {error}")
+    # The profiles (Fig. 6) and the numerical quality of the gas (issue 12's measures: co-flow
+    # noise, exit peak, particle count) over the record the analysis judged: after the start-up
+    # it discards (a gas-only case has no spectral analysis: the same default).
+    start_up_s = summary["start_up_s"] if summary["start_up_s"] is not None else default_start_up_s(dataset.attrs)
     if "u" in dataset:
-        profiles = velocity_profiles(dataset)
+        analysed = discard_start_up(dataset, start_up_s)
+        profiles_from_s = start_up_s
+        if analysed.sizes["time"] < 2:  # a smoke or demo record, all start-up: the whole of it
+            analysed, profiles_from_s = dataset, 0.0
+            summary["notes"].append(f"profiles over the whole record: it is shorter than the start-up "
+                                    f"({start_up_s:.4g} s)")
+        profiles = velocity_profiles(analysed)
         summary["profiles"] = {
+            "t_from_s": profiles_from_s,
             "line_y_m": profiles["line_y"].values.tolist(),
             **{f"{name}_m_s": profiles[name].values.tolist() for name in ("u_mean", "u_rms", "v_mean", "v_rms")},
         }
         summary["profile_statistics"] = profile_statistics(profiles)
     else:
         summary["notes"].append("no LDA line in the probe file: no profiles")
-    # The numerical quality of the gas (issue 12's measures: co-flow noise, exit peak, particle
-    # count) over the record the analysis judged: after the start-up it discards.
-    start_up_s = summary["start_up_s"] if summary["start_up_s"] is not None else default_start_up_s(dataset.attrs)
     try:
         summary["gas_quality"] = gas_quality(Path(probes_path).parent, Path(probes_path).stem, t_from=start_up_s)
     except (KeyError, ValueError) as error:  # no LDA line or mass records, or a record inside the start-up
