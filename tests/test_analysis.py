@@ -730,3 +730,36 @@ def test_jet_widths_on_the_lda_line_are_those_of_the_profile_drawn():
     assert merged["jet_upper_half_max_inner_y_m"] is None and merged["jet_upper_fwhm_m"] is None
     assert merged["jet_upper_half_max_outer_y_m"] is not None
 
+
+
+def test_cli_on_a_gas_only_run_gives_its_jets_and_draws_no_spectrum(tmp_path, capsys):
+    """A gas-only run (PG6's kind: probes that never see liquid, no images, the LDA line) is
+    analysed for what it has: two Gaussian jets of known width on the line, steady after the
+    start-up, with noise of 1 m/s RMS; its table gives their peak and width (to 0.5 %, as
+    the widths' own test; the noise averages to 0.05 m/s over 370 samples), a note says why there
+    is no frequency, and --plots draws the profiles but no spectrum (a spectrum of a constant
+    raised an error before)."""
+    rng = np.random.default_rng(11)
+    t = np.arange(401) / FS_HZ
+    y = np.linspace(-5e-3, 5e-3, 81)
+    sigma, fwhm = 0.7e-3, 2.0 * np.sqrt(2.0 * np.log(2.0)) * 0.7e-3
+    jets = 80.0 * (np.exp(-0.5 * ((y - 1.9e-3) / sigma) ** 2) + np.exp(-0.5 * ((y + 1.9e-3) / sigma) ** 2))
+    u = np.where(t[:, None] < 1e-3, 0.0, jets[None, :]) + rng.standard_normal((t.size, y.size))
+    xr.Dataset(
+        {"liquid": (("time", "probe"), np.zeros((t.size, 2))),
+         "u": (("time", "line_point"), u), "v": (("time", "line_point"), rng.standard_normal((t.size, y.size)))},
+        coords={"time": ("time", t, {"units": "s"}), "probe_x": ("probe", [4e-3, 4e-3], {"units": "m"}),
+                "probe_y": ("probe", [1e-3, -1e-3], {"units": "m"}), "line_y": ("line_point", y, {"units": "m"})},
+        attrs={"case": "PG6", "liquid": "none (gas only)", "U_gas_m_s": 81.9},
+    ).to_netcdf(tmp_path / "PG6.nc")
+    plots = tmp_path / "plots"
+    assert main([str(tmp_path / "PG6.nc"), "--plots", str(plots)]) == 0
+    table = dict(line.split(None, 1) for line in capsys.readouterr().out.splitlines() if line.strip())
+    assert float(table["jet_upper_u_peak_m_s"]) == pytest.approx(80.0, rel=0.005)
+    assert float(table["jet_upper_fwhm_m"]) == pytest.approx(fwhm, rel=0.005)
+    assert float(table["jet_lower_fwhm_m"]) == pytest.approx(fwhm, rel=0.005)
+    assert table["mode"] == "undetermined"
+    assert sorted(p.name for p in plots.iterdir()) == ["profiles.png"]
+    assert main([str(tmp_path / "PG6.nc"), "--json"]) == 0
+    notes = json.loads(capsys.readouterr().out)["notes"]
+    assert any(note.startswith("gas-only run") for note in notes), notes

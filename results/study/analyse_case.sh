@@ -6,9 +6,9 @@
 # 1. the campaign's analyses over every case that has a summary (results/study/*/summary.json)
 #    and this one: CASE/summary.json, table3.csv, cases.csv, fig6 and fig8, campaign.json
 #    (the runs themselves are not redone: only the analysis rules are allowed);
-# 2. for a liquid case, `sphstudy analyze CASE.nc --segments 1 --plots CASE/plots` (the one-FFT
-#    spectrum, the plots, POD at the summary's segment), its text kept as CASE/analysis.txt (a
-#    gas-only case has no liquid signal: its summary's LDA-line profiles and gas quality are all);
+# 2. `sphstudy analyze CASE.nc --segments 1 --plots CASE/plots` (the one-FFT spectrum, the
+#    plots, POD at the summary's segment; for a gas-only case the LDA line's profiles, their
+#    extrema and the jets' widths), its text kept as CASE/analysis.txt;
 # 3. for a liquid case, the liquid's speed from mass conservation (liquid_speed.py), its block
 #    put into liquid_speed.txt before the 0.3 mm comparison run's, or in place of its own;
 # 4. the exit peak's two sides (exit_peak_sides.py), CASE's block put into exit_peak_sides.txt
@@ -28,12 +28,8 @@ echo "campaign analyses of $cases"
 rules=(analyse_case table3_csv cases_csv fig6_profiles fig8_frequency campaign_record atomizer)
 sphstudy campaign --preset study --cases "$cases" --target report \
     --snakemake-arg=--allowed-rules "${rules[@]/#/--snakemake-arg=}"
-case $case in
-    PG*|AG*) ;;  # gas only: no liquid signal to analyse; the summary's profiles are its result
-    *)
-        sphstudy analyze "$study/$case/$case.nc" --segments 1 --plots "$study/$case/plots" > "$study/$case/analysis.txt.tmp"
-        mv "$study/$case/analysis.txt.tmp" "$study/$case/analysis.txt" ;;
-esac
+sphstudy analyze "$study/$case/$case.nc" --segments 1 --plots "$study/$case/plots" > "$study/$case/analysis.txt.tmp"
+mv "$study/$case/analysis.txt.tmp" "$study/$case/analysis.txt"
 
 # Replace CASE's block of a per-case text file (a block: a line starting "CASE " and the
 # indented lines under it), or put it before the line starting with $3 (else at the end).
@@ -67,4 +63,4 @@ esac
 python -P "$study/exit_peak_sides.py" "$case" > "$block"
 put_block "$study/exit_peak_sides.txt" "$block"
 rm -f "$block"
-echo "analysed $case: $study/$case/summary.json (and for a liquid case analysis.txt, plots/), $study/{table3,cases}.csv, fig6, fig8"
+echo "analysed $case: $study/$case/{summary.json,analysis.txt,plots/}, $study/{table3,cases}.csv, fig6, fig8"

@@ -126,6 +126,8 @@ def format_table(result: dict) -> str:
     if result.get("profiles"):
         n_points = len(result["profiles"]["line_y_m"])
         lines.append(f"{'profiles':<30} {n_points} points on the LDA line (values with --json)")
+    # The profiles' extrema and each gas jet's peak and width: a gas-only run's whole result.
+    lines += [f"{key:<30} {_format_value(value)}" for key, value in (result.get("profile_statistics") or {}).items()]
     lines += [f"{'plot':<30} {path}" for path in result.get("plots", [])]
     lines += [f"{'note':<30} {note}" for note in result.get("notes", [])]
     return "\n".join(lines)

@@ -203,7 +203,8 @@ def write_plots(
     """Write every plot the (validated) Dataset allows into ``directory``; return the paths.
 
     ``spectrum.png`` (cross-spectrum of ``reference_probes`` of ``probe_set``, default the
-    dataset's own probes; :func:`sphstudy.analysis.edge_probes.image_edge_probes` for the images'),
+    dataset's own probes; :func:`sphstudy.analysis.edge_probes.image_edge_probes` for the images';
+    none when their liquid presence never changes, as in a gas-only run),
     ``profiles.png``
     (with u/v), ``pod_modes.png`` and ``frames.png`` (with images; the liquid core is
     measured with ``liquid_diameter_m`` as D_l, see :func:`plot_frame_strip`). ``pod_nperseg``
@@ -220,14 +221,17 @@ def write_plots(
     probes = dataset if probe_set is None else probe_set
     liquid = probes["liquid"]
     spectral = dict(nperseg=nperseg, f_min_hz=f_min_hz, f_max_hz=f_max_hz)
-    spectrum = cross_spectrum(liquid.isel(probe=top), liquid.isel(probe=bottom), **spectral)
-    silent = silent_probes_because(probes, tuple(dict.fromkeys((top, bottom))))
-    if probes.attrs.get("probe_source") == "image-edge":
-        x_mm, y_mm = (float(probes[name].values[top]) * 1e3 for name in ("probe_x", "probe_y"))
-        title = f"cross-spectrum, pixels at the mean edge: x = {x_mm:.3g} mm, y = \u00b1{y_mm:.2g} mm"
-    else:
-        title = f"cross-spectrum, probes {top} and {bottom}"
-    written = [plot_spectrum(spectrum, directory / "spectrum.png", title, no_peak_because=silent)]
+    written = []
+    # Probes whose presence never changes (a gas-only run's) have no spectrum to draw.
+    if float(liquid.isel(probe=[top, bottom]).std("time").max()) > 0.0:
+        spectrum = cross_spectrum(liquid.isel(probe=top), liquid.isel(probe=bottom), **spectral)
+        silent = silent_probes_because(probes, tuple(dict.fromkeys((top, bottom))))
+        if probes.attrs.get("probe_source") == "image-edge":
+            x_mm, y_mm = (float(probes[name].values[top]) * 1e3 for name in ("probe_x", "probe_y"))
+            title = f"cross-spectrum, pixels at the mean edge: x = {x_mm:.3g} mm, y = \u00b1{y_mm:.2g} mm"
+        else:
+            title = f"cross-spectrum, probes {top} and {bottom}"
+        written.append(plot_spectrum(spectrum, directory / "spectrum.png", title, no_peak_because=silent))
     if "u" in dataset:
         written.append(plot_profiles(velocity_profiles(dataset), directory / "profiles.png"))
     if "image" in dataset:

@@ -14,7 +14,7 @@ from .edge_probes import image_edge_probes, segment_in_frames
 from .modes import MIN_SHARE, jet_mode
 from .pairing import line_stations, top_bottom_pairs
 from .pod import snapshot_pod
-from .profiles import velocity_profiles
+from .profiles import profile_statistics, velocity_profiles
 from .schema import load_probes, sampling_interval_s
 from .spectra import cross_spectrum, segment_for_share
 from .support import (
@@ -104,7 +104,9 @@ def analyze(
     ``pod_wavelength_uncertainty_m``, ``pod_energy_fraction``, the liquid-core length
     over the frames (:func:`~sphstudy.analysis.core_length.liquid_core_length`, with
     ``liquid_diameter_m`` as D_l) ``core_length_median_m``, ``core_length_p10_m``,
-    ``core_length_p90_m``, ``core_length_median_D_l``, ``profiles``, ``peak_resolved``,
+    ``core_length_p90_m``, ``core_length_median_D_l``, ``profiles`` and their
+    ``profile_statistics`` (:func:`~sphstudy.analysis.profiles.profile_statistics`: the extrema
+    and each gas jet's peak and width), ``peak_resolved``,
     ``undetermined_reason``, the record description ``n_probes``, ``n_samples``,
     ``sampling_rate_hz``, ``record_length_s`` (the whole record) and ``start_up_s``,
     ``analysed_length_s`` (what is left of it).
@@ -138,6 +140,9 @@ def analyze(
     }
 
     notes: list[str] = []  # why a quantity is None
+    if str(record.attrs.get("liquid", "")).startswith("none"):  # `sphstudy run` of PG6, PG8, AG4, AG6
+        notes.append(f"gas-only run (liquid: {record.attrs['liquid']!r}): no liquid to follow, so no frequency, "
+                     f"mode or wave; the LDA line's profiles and their statistics are the result")
     pairs = top_bottom_pairs(dataset)
     if dataset.sizes["time"] < MIN_SAMPLES:
         reason = (f"the record ({result['record_length_s']:.4g} s) leaves {dataset.sizes['time']} samples "
@@ -290,13 +295,14 @@ def _images_and_profiles(dataset: xr.Dataset, result: dict, notes: list[str], *,
             core_length_median_D_l=core.attrs["median_D_l"],
         )
 
-    result["profiles"] = None
+    result["profiles"] = result["profile_statistics"] = None
     if "u" in dataset:
         profiles = velocity_profiles(dataset)
         result["profiles"] = {
             "line_y_m": profiles["line_y"].values.tolist(),
             **{f"{name}_m_s": profiles[name].values.tolist() for name in ("u_mean", "u_rms", "v_mean", "v_rms")},
         }
+        result["profile_statistics"] = profile_statistics(profiles)
     result["notes"] = notes
     return json_ready(result)
 
@@ -308,7 +314,7 @@ def _nothing_resolved(result: dict, notes: list[str], reason: str | None) -> dic
             "reference_probes", "mode_symmetric_share", "mode_antisymmetric_share", "mode_probe_x_m", "wave_speed_m_s",
             "wave_speed_uncertainty_m_s", "wavelength_m", "wavelength_uncertainty_m", "wave_station_x_m",
             "pod_f_hz", "pod_f_resolution_hz", "pod_wavelength_m", "pod_wavelength_uncertainty_m",
-            "pod_energy_fraction", *CORE_LENGTH_KEYS, "profiles")
+            "pod_energy_fraction", *CORE_LENGTH_KEYS, "profiles", "profile_statistics")
     return {**result, **dict.fromkeys(keys), "symmetry": verdict, "mode": verdict, "peak_resolved": False,
             "undetermined_reason": reason, "notes": notes}
 
