@@ -730,6 +730,10 @@ def test_jet_widths_on_the_lda_line_are_those_of_the_profile_drawn():
     assert merged["jet_upper_half_max_inner_y_m"] is None and merged["jet_upper_fwhm_m"] is None
     assert merged["jet_upper_half_max_outer_y_m"] is not None
 
+    one_side = profiles(u).isel(line_y=slice(41, None))  # y > 0 only: no lower jet to measure
+    assert profile_statistics(one_side)["jet_lower_fwhm_m"] is None
+    assert profile_statistics(one_side)["jet_upper_fwhm_m"] == pytest.approx(fwhm * sigma_upper, rel=0.005)
+
 
 
 def test_cli_on_a_gas_only_run_gives_its_jets_and_draws_no_spectrum(tmp_path, capsys):

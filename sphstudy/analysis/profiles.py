@@ -62,9 +62,12 @@ def jet_half_maximum(y_m: np.ndarray, u_mean: np.ndarray, sign: float) -> dict:
     is, and where the mean u has fallen to half the peak on its inner (axis) and outer side,
     interpolated linearly between the line's points; the width between them is the jet's full
     width at half maximum, to set beside the slot's H_g (a 1/7-power slot profile's is 0.99 H_g).
-    An edge the side of the line does not reach (the jets merged on the axis) is None."""
+    An edge the side of the line does not reach (the jets merged on the axis) is None; every
+    value is None where that side has no point or no forward flow (a line on one side only)."""
     side = sign * y_m > 0
     distance, u = sign * y_m[side], u_mean[side]
+    if not side.any() or not np.nanmax(u) > 0:
+        return dict.fromkeys(("u_peak_m_s", "u_peak_at_y_m", "half_max_inner_y_m", "half_max_outer_y_m", "fwhm_m"))
     order = np.argsort(distance)
     distance, u = distance[order], u[order]
     peak = int(np.argmax(u))
