@@ -39,6 +39,12 @@ LDA_LINE_X = {"PAR": 1.6e-3, "ANG": 1.4e-3}  # Fig. 6
 ANGLE_SECTION_LENGTH = 2 * 1.6e-3  # inclined part of the angle nozzle's gas duct, 2 H_g [m]
 
 
+def power7_shape(xi: np.ndarray) -> np.ndarray:
+    """The turbulent 1/7-power profile across a duct over its centre value, at xi = n / width
+    (0 at both walls, 0 outside 0 <= xi <= 1)."""
+    return np.clip(1.0 - np.abs(2.0 * np.asarray(xi) - 1.0), 0.0, 1.0) ** (1.0 / 7.0)
+
+
 @dataclass(frozen=True)
 class Duct:
     """A straight duct: the band 0 <= n <= width in local coordinates P = origin + s d + n e,
@@ -104,7 +110,7 @@ class Duct:
             return np.ones_like(xi)
         if self.profile == "parabolic":
             return 4.0 * xi * (1.0 - xi)
-        return np.clip(1.0 - np.abs(2.0 * xi - 1.0), 0.0, 1.0) ** (1.0 / 7.0)
+        return power7_shape(xi)
 
 
 @dataclass(frozen=True)

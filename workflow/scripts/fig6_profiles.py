@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from sphstudy.atomizer.gas_quality import SLOT_PEAK_OVER_BULK
+from sphstudy.atomizer.nozzle import power7_shape
 from sphstudy.cases.table import NOZZLES
 
 QUANTITIES = (("u_mean", "mean u (m/s)"), ("u_rms", "RMS u (m/s)"), ("v_mean", "mean v (m/s)"),
@@ -36,7 +37,7 @@ def slot_profile(nozzle: str, U_gas: float, y_m):
     geometry = NOZZLES[nozzle]
     r_i = geometry["D_l"] / 2 + geometry["e_s"]
     xi = np.clip((np.abs(np.asarray(y_m)) - r_i) / geometry["H_g"], 0.0, 1.0)
-    return SLOT_PEAK_OVER_BULK * U_gas * np.clip(1.0 - np.abs(2.0 * xi - 1.0), 0.0, 1.0) ** (1.0 / 7.0)
+    return SLOT_PEAK_OVER_BULK * U_gas * power7_shape(xi)
 
 
 def plot(summaries: list[dict], path: str, preset: str) -> None:
