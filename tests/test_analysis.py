@@ -736,6 +736,39 @@ def test_jet_widths_on_the_lda_line_are_those_of_the_profile_drawn():
 
 
 
+def test_jet_direction_on_the_lda_line_is_that_of_the_profile_drawn():
+    """The angle nozzle's jets cross the LDA line obliquely: two Gaussian jets of peak speed 90
+    and 70 m/s flowing 30 degrees towards the axis (v < 0 above it, v > 0 below) must read a
+    speed peak at their centres (within half a step of the line, 0.1 % below the Gaussian's top,
+    as the widths' test) and an angle of 30 degrees on both sides (the ratio v / u is the same at
+    every point but for the other jet's tail, 2e-9 of the peak there: to 1e-6 degrees); their u
+    alone peaks at cos 30 of the speed. The controls: jets parallel to the axis read 0 degrees,
+    and a jet turned away from the axis a negative angle."""
+    y = np.linspace(-5e-3, 5e-3, 81)
+    centre, sigma = 1.9e-3, 0.6e-3
+    upper, lower = 90.0 * np.exp(-0.5 * ((y - centre) / sigma) ** 2), 70.0 * np.exp(-0.5 * ((y + centre) / sigma) ** 2)
+    alpha = np.radians(30.0)
+
+    def stats(u, v):
+        zero = np.zeros_like(y)
+        return profile_statistics(xr.Dataset({name: ("line_y", values) for name, values in
+                                              (("u_mean", u), ("u_rms", zero), ("v_mean", v), ("v_rms", zero))},
+                                             coords={"line_y": y}))
+
+    inclined = stats((upper + lower) * np.cos(alpha), (lower - upper) * np.sin(alpha))
+    assert inclined["jet_upper_speed_peak_m_s"] == pytest.approx(90.0, rel=0.002)
+    assert inclined["jet_lower_speed_peak_m_s"] == pytest.approx(70.0, rel=0.002)
+    assert inclined["jet_lower_speed_peak_at_y_m"] == pytest.approx(-centre, abs=0.07e-3)
+    assert inclined["jet_upper_angle_towards_axis_deg"] == pytest.approx(30.0, abs=1e-6)
+    assert inclined["jet_lower_angle_towards_axis_deg"] == pytest.approx(30.0, abs=1e-6)
+    assert inclined["jet_upper_u_peak_m_s"] == pytest.approx(90.0 * np.cos(alpha), rel=0.002)
+
+    parallel = stats(upper + lower, np.zeros_like(y))
+    assert parallel["jet_upper_angle_towards_axis_deg"] == 0.0 == parallel["jet_lower_angle_towards_axis_deg"]
+    away = stats((upper + lower) * np.cos(alpha), (upper - lower) * np.sin(alpha))
+    assert away["jet_upper_angle_towards_axis_deg"] == pytest.approx(-30.0, abs=1e-6)
+
+
 def test_cli_on_a_gas_only_run_gives_its_jets_and_draws_no_spectrum(tmp_path, capsys):
     """A gas-only run (PG6's kind: probes that never see liquid, no images, the LDA line) is
     analysed for what it has: two Gaussian jets of known width on the line, steady after the

@@ -327,20 +327,32 @@ def test_accuracy_study_tables_and_plots_a_sweep(tmp_path):
         assert (tmp_path / "results" / "accuracy" / f"{name}_pareto.png").stat().st_size > 0
 
 
-def test_fig6_draws_each_parallel_case_beside_its_slot_profile(tmp_path):
-    """The reference the jets' peak and width are read against: the slot's 1/7-power profile at
-    the face must carry the case's bulk speed U_g (its mean over the slot, by the trapezoidal rule
-    on 20,001 points: 1e-5 relative at the walls' 1/7-power cusps) and be zero outside the slot;
-    the figure is drawn for both nozzles from summaries of the committed schema."""
+def test_fig6_draws_each_case_beside_its_slot_jet(tmp_path):
+    """The reference the jets' peak, width and direction are read against: the slot's 1/7-power
+    exit profile carried straight to the LDA line. It must carry each slot's flow: across the
+    parallel nozzle's slot the mean u is U_g; the angle nozzle's exit section is H_g cos 30 wide
+    across its flow at U_g, so the flux of u through the line, the integral of u dy, must be
+    U_g H_g cos 30 (by the trapezoidal rule on 20,001 points: 1e-5 relative at the walls'
+    1/7-power cusps), its flow 30 degrees towards the axis (v / u = -tan 30 above the axis) and its
+    band shifted by x tan 30 towards the axis; zero outside. The figure is drawn for both
+    nozzles from summaries of the committed schema."""
     script = load_script("fig6_profiles")
-    nozzle = CASES["PG6"].nozzle
+    from sphstudy.atomizer.nozzle import LDA_LINE_X
     from sphstudy.cases.table import NOZZLES
 
-    r_i = NOZZLES[nozzle]["D_l"] / 2 + NOZZLES[nozzle]["e_s"]
-    y = np.linspace(r_i, r_i + NOZZLES[nozzle]["H_g"], 20001)
-    u = script.slot_profile(nozzle, 81.9, y)
-    assert np.trapezoid(u, y) / NOZZLES[nozzle]["H_g"] == pytest.approx(81.9, rel=1e-4)
-    assert script.slot_profile(nozzle, 81.9, np.array([0.0, 0.9 * r_i, -3e-3])).tolist() == [0.0, 0.0, 0.0]
+    for case, nozzle in (("PG6", "PAR"), ("AG6", "ANG")):
+        assert CASES[case].nozzle == nozzle
+        geometry, x = NOZZLES[nozzle], LDA_LINE_X[nozzle]
+        theta = np.radians(geometry["angle_deg"])
+        r_i = geometry["D_l"] / 2 + geometry["e_s"]
+        y = np.linspace(r_i - x * np.tan(theta), r_i - x * np.tan(theta) + geometry["H_g"], 20001)
+        u, v = script.slot_jet(nozzle, 81.9, x, y)
+        assert np.trapezoid(u, y) == pytest.approx(81.9 * geometry["H_g"] * np.cos(theta), rel=1e-4)
+        assert np.allclose(v[1:-1], -np.tan(theta) * u[1:-1], rtol=1e-12, atol=0.0)
+        u_below, v_below = script.slot_jet(nozzle, 81.9, x, -y)
+        assert np.array_equal(u_below, u) and np.array_equal(v_below, -v)
+        outside = np.array([0.0, y[0] - 0.05e-3, y[-1] + 0.05e-3, -3.5e-3])
+        assert script.slot_jet(nozzle, 81.9, x, outside)[0].tolist() == [0.0, 0.0, 0.0, 0.0]
 
     line = np.linspace(-5e-3, 5e-3, 81)
     summaries = [{"case": name, "nozzle": CASES[name].nozzle, "mdot_gas_kg_h": CASES[name].mdot_gas_kg_h,

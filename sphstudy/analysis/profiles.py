@@ -38,8 +38,8 @@ def velocity_profiles(dataset: xr.Dataset) -> xr.Dataset:
 
 def profile_statistics(profiles) -> dict:
     """Headline numbers of the LDA-line profiles (from :func:`velocity_profiles`): the extrema
-    Fig. 6 is read for, in m/s at y in m, and each gas jet's peak and width
-    (:func:`jet_half_maximum`, keys ``jet_upper_*`` and ``jet_lower_*``)."""
+    Fig. 6 is read for, in m/s at y in m, and each gas jet's peak, width and direction
+    (:func:`jet_half_maximum`, :func:`jet_direction`; keys ``jet_upper_*`` and ``jet_lower_*``)."""
     y_m = profiles["line_y"].values
 
     def extreme(name, pick):
@@ -54,7 +54,28 @@ def profile_statistics(profiles) -> dict:
     for side, sign in (("upper", 1.0), ("lower", -1.0)):
         stats.update({f"jet_{side}_{key}": value
                       for key, value in jet_half_maximum(y_m, profiles["u_mean"].values, sign).items()})
+        stats.update({f"jet_{side}_{key}": value for key, value in
+                      jet_direction(y_m, profiles["u_mean"].values, profiles["v_mean"].values, sign).items()})
     return stats
+
+
+def jet_direction(y_m: np.ndarray, u_mean: np.ndarray, v_mean: np.ndarray, sign: float) -> dict:
+    """One gas jet's fastest point on the LDA line (y > 0 for sign +1, y < 0 for -1): the peak of
+    the mean speed |(u, v)| in m/s, where it is, and the mean flow's angle there in degrees,
+    positive towards the axis (the angle nozzle's slots point 30 degrees towards it; a jet
+    turned parallel to the axis reads 0). The angle nozzle's jets cross the line obliquely, so
+    there the speed, not u, is what sets them beside the slot's 8/7 U_g. None where that side
+    has no point or no forward flow."""
+    side = sign * y_m > 0
+    if not side.any() or not np.nanmax(u_mean[side]) > 0:
+        return dict.fromkeys(("speed_peak_m_s", "speed_peak_at_y_m", "angle_towards_axis_deg"))
+    y, u, v = y_m[side], u_mean[side], v_mean[side]
+    peak = int(np.nanargmax(np.hypot(u, v)))
+    return {
+        "speed_peak_m_s": float(np.hypot(u[peak], v[peak])),
+        "speed_peak_at_y_m": float(y[peak]),
+        "angle_towards_axis_deg": float(np.degrees(np.arctan2(-sign * v[peak], u[peak]))),
+    }
 
 
 def jet_half_maximum(y_m: np.ndarray, u_mean: np.ndarray, sign: float) -> dict:

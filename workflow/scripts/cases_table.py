@@ -9,7 +9,7 @@ from sphstudy.report_tables import write_html_table
 
 COLUMNS = ("case", "nozzle", "liquid", "mdot_gas_kg_h", "U_gas_m_s", "mode_this_run", "symmetry", "probe_source",
            "mode_symmetric_share", "f_peak_hz", "f_resolution_hz", "f_peak_over_next", "wave_speed_m_s", "wavelength_m", "liquid_speed_2Dl_m_s", "dimotakis_speed_m_s", "pod_f_hz", "core_length_median_D_l", "u_mean_max_m_s", "u_rms_max_m_s",
-           "jet_upper_fwhm_m", "jet_lower_fwhm_m",
+           "jet_upper_fwhm_m", "jet_lower_fwhm_m", "jet_upper_angle_towards_axis_deg", "jet_lower_angle_towards_axis_deg",
            "coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak", "particles_change_in_window",
            "record_length_s", "analysed_length_s", "wall_time_s", "steps", "n_particles", "notes")
 
@@ -49,6 +49,8 @@ def case_row(summary: dict) -> dict:
         "u_rms_max_m_s": stats.get("u_rms_max_m_s"),
         "jet_upper_fwhm_m": stats.get("jet_upper_fwhm_m"),
         "jet_lower_fwhm_m": stats.get("jet_lower_fwhm_m"),
+        "jet_upper_angle_towards_axis_deg": stats.get("jet_upper_angle_towards_axis_deg"),
+        "jet_lower_angle_towards_axis_deg": stats.get("jet_lower_angle_towards_axis_deg"),
         **{key: gas.get(key) for key in ("coflow_rms_uv_over_Ug", "lda_mean_u_peak_over_slot_peak",
                                          "particles_change_in_window")},
         "record_length_s": summary["record_length_s"],

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from sphstudy.atomizer.gas_quality import SLOT_PEAK_OVER_BULK
-from sphstudy.atomizer.nozzle import power7_shape
+from sphstudy.atomizer.nozzle import LDA_LINE_X, power7_shape
 from sphstudy.cases.table import NOZZLES
 
 QUANTITIES = (("u_mean", "mean u (m/s)"), ("u_rms", "RMS u (m/s)"), ("v_mean", "mean v (m/s)"),
@@ -28,16 +28,24 @@ def profile_rows(summaries: list[dict]) -> list[dict]:
     return rows
 
 
-def slot_profile(nozzle: str, U_gas: float, y_m):
-    """The slot's 1/7-power inflow profile at the nozzle face (u in m/s at y in m, 0 outside the
-    slot r_i < |y| < r_o), the reference for the jets' peak and width: its centre value is
-    8/7 U_g, its full width at half maximum 0.99 H_g."""
+def slot_jet(nozzle: str, U_gas: float, x_m: float, y_m):
+    """The slot's 1/7-power exit profile carried straight from the face to the line x = x_m
+    (u, v in m/s at y in m; 0 outside the band it crosses), the reference for the jets' peak,
+    width and direction: each slot's last section points at the nozzle's angle theta towards the
+    axis (0 for the parallel nozzle), so on the line the speed is 8/7 U_g at the centre of a band
+    H_g wide, shifted by x tan(theta) towards the axis, u = speed cos(theta) and v = -+ speed
+    sin(theta). No spreading, no turning: what the jets would be without their co-flow and each
+    other."""
     import numpy as np
 
     geometry = NOZZLES[nozzle]
     r_i = geometry["D_l"] / 2 + geometry["e_s"]
-    xi = np.clip((np.abs(np.asarray(y_m)) - r_i) / geometry["H_g"], 0.0, 1.0)
-    return SLOT_PEAK_OVER_BULK * U_gas * power7_shape(xi)
+    theta = np.radians(geometry["angle_deg"])
+    y_m = np.asarray(y_m, dtype=float)
+    # Distance across the exit section from its inner wall, over its width H_g cos(theta).
+    xi = (x_m * np.sin(theta) + (np.abs(y_m) - r_i) * np.cos(theta)) / (geometry["H_g"] * np.cos(theta))
+    speed = SLOT_PEAK_OVER_BULK * U_gas * power7_shape(xi)
+    return speed * np.cos(theta), -np.sign(y_m) * speed * np.sin(theta)
 
 
 def plot(summaries: list[dict], path: str, preset: str) -> None:
@@ -56,12 +64,14 @@ def plot(summaries: list[dict], path: str, preset: str) -> None:
             label = f"{summary['case']} ({summary['mdot_gas_kg_h']:g} kg/h)"
             lines = [ax.plot(profiles[f"{name}_m_s"], y_mm, "-", label=label)[0]
                      for ax, (name, _) in zip(row, QUANTITIES)]
-            if nozzle == "PAR":  # the angle nozzle's slot is inclined: its face profile is not u's
-                y_face = np.linspace(-5e-3, 5e-3, 801)
-                u_face = slot_profile(nozzle, summary["U_gas_m_s"], y_face)
-                u_face[u_face == 0] = np.nan  # drawn inside the slots only
-                row[0].plot(u_face, y_face * 1e3, "--", lw=0.8,
-                            color=lines[0].get_color(), label=f"{summary['case']}: slot profile at the face")
+            y_line = np.linspace(-5e-3, 5e-3, 801)
+            u_jet, v_jet = slot_jet(nozzle, summary["U_gas_m_s"], LDA_LINE_X[nozzle], y_line)
+            outside = (u_jet == 0) & (v_jet == 0)
+            u_jet[outside] = v_jet[outside] = np.nan  # drawn inside the slots' jets only
+            label_jet = f"{summary['case']}: slot profile carried straight to the line"
+            row[0].plot(u_jet, y_line * 1e3, "--", lw=0.8, color=lines[0].get_color(), label=label_jet)
+            if NOZZLES[nozzle]["angle_deg"]:
+                row[2].plot(v_jet, y_line * 1e3, "--", lw=0.8, color=lines[2].get_color())
         geometry = NOZZLES[nozzle]
         r_i, r_o = geometry["D_l"] / 2 + geometry["e_s"], geometry["D_g"] / 2
         for ax, (_, xlabel) in zip(row, QUANTITIES):
@@ -69,7 +79,7 @@ def plot(summaries: list[dict], path: str, preset: str) -> None:
             ax.axvline(0, color="0.8", lw=0.8)
             for sign in (1, -1):
                 ax.axhspan(sign * r_i * 1e3, sign * r_o * 1e3, color="0.93", zorder=0)
-        row[0].set_ylabel(f"{nozzle} nozzle: y (mm)\n(grey: the gas slots at the face)")
+        row[0].set_ylabel(f"{nozzle} nozzle, x = {LDA_LINE_X[nozzle] * 1e3:g} mm: y (mm)\n(grey: the gas slots at the face)")
         row[0].legend(fontsize="small")
     fig.suptitle(f"Fig. 6 analogue, preset {preset}: LDA-line profiles of the gas-only cases")
     fig.savefig(path, dpi=100)
