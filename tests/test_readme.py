@@ -8,6 +8,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
+#: The README's long sections, moved into docs/ and linked from it (their records are the README's).
+DOCS = sorted((ROOT / "docs").glob("*.md"))
 
 
 def ci_commands() -> list[str]:
@@ -64,13 +66,21 @@ def table_lines(result):
     return format_table(result).splitlines()
 
 
+def test_the_readme_links_its_docs_and_each_doc_is_linked():
+    links = set(re.findall(r"\]\((docs/[^)#]+)\)", README))
+    assert links, "the README links no docs/ page"
+    assert all((ROOT / link).is_file() for link in links), links
+    assert {f"docs/{path.name}" for path in DOCS} <= links, "a docs/ page the README does not link"
+
+
 def test_records_the_readme_cites_are_in_the_repository():
-    # A record quoted in the README must reach a fresh clone: committed, not left in an ignored
-    # folder of the session that made it.  Campaign outputs (results/demo, results/smoke) and
-    # patterns (<case>, *, {a,b}) are made by the reader's own run, not shipped.
+    # A record quoted in the README or its docs/ pages must reach a fresh clone: committed, not
+    # left in an ignored folder of the session that made it.  Campaign outputs (results/demo,
+    # results/smoke) and patterns (<case>, *, {a,b}) are made by the reader's own run, not shipped.
     import subprocess
 
-    cited = set(re.findall(r"results/[A-Za-z0-9_./<>*{},-]+", README))
+    text = "\n".join([README] + [path.read_text() for path in DOCS])
+    cited = set(re.findall(r"results/[A-Za-z0-9_./<>*{},-]+", text))
     concrete = {path.rstrip("/.") for path in cited
                 if not path.startswith(("results/demo/", "results/smoke/")) and path.rstrip("/") != "results"}
     concrete = {path for path in concrete if not re.search(r"[<*{]", path)}
