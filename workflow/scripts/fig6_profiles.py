@@ -53,7 +53,7 @@ def plot(summaries: list[dict], path: str, preset: str) -> None:
     from matplotlib.figure import Figure  # no pyplot: no global state, no window
 
     nozzles = sorted({s["nozzle"] for s in summaries}, key=["PAR", "ANG"].index)
-    fig = Figure(figsize=(12, 3.4 * len(nozzles)), layout="constrained")
+    fig = Figure(figsize=(15, 3.4 * len(nozzles)), layout="constrained")
     axes = fig.subplots(len(nozzles), len(QUANTITIES), sharey=True, squeeze=False)
     for row, nozzle in zip(axes, nozzles):
         for summary in (s for s in summaries if s["nozzle"] == nozzle):
@@ -80,7 +80,9 @@ def plot(summaries: list[dict], path: str, preset: str) -> None:
             for sign in (1, -1):
                 ax.axhspan(sign * r_i * 1e3, sign * r_o * 1e3, color="0.93", zorder=0)
         row[0].set_ylabel(f"{nozzle} nozzle, x = {LDA_LINE_X[nozzle] * 1e3:g} mm: y (mm)\n(grey: the gas slots at the face)")
-        row[0].legend(fontsize="small")
+        # Beside the row, not over it: the jets fill the mean-u panel from edge to edge.
+        row[-1].legend(*row[0].get_legend_handles_labels(), fontsize="small", loc="center left",
+                       bbox_to_anchor=(1.02, 0.5))
     fig.suptitle(f"Fig. 6 analogue, preset {preset}: LDA-line profiles of the gas-only cases")
     fig.savefig(path, dpi=100)
 
