@@ -82,6 +82,31 @@ def test_the_recirculation_length_is_where_the_wake_turns():
     assert cylinder.recirculation_length(x, np.abs(u)) == 0.0  # no reversed flow: no bubble
 
 
+def test_the_bubbles_error_bar_is_the_spread_of_the_bubble_itself():
+    """The standard error `cylinder` gives its bubble, checked against the spread it claims to
+    be: 2000 made-up runs of a wake u = 0.5 (x - x_r) (1/s, the slope measured at N = 10-20),
+    each of five batches whose mean u is offset by its own N(0, 2 mm/s) (the batches' measured
+    wander at the crossing) plus 0.5 mm/s of noise at every point. The RMS of the estimated errors
+    must match the standard deviation of the bubbles across the runs: each is known to 1.6 % from
+    2000 runs, so to 5 % (measured 2.6 % apart, both within 2 % of 2 mm/s / sqrt(5) / 0.5);
+    a wake with no reversed flow (the control) has no bubble and no error."""
+    rng = np.random.default_rng(2026)
+    line = cylinder.axis_points(cylinder.D / 10)
+    x = line[:, 0]
+    x_r = cylinder.CENTRE[0] + 0.5 * cylinder.D + 0.0847
+    true = 0.5 * (x - x_r)
+    bubbles, errors = [], []
+    for _ in range(2000):
+        batches = true + rng.normal(0.0, 2e-3, (5, 1)) + rng.normal(0.0, 5e-4, (5, x.size))
+        la, error = cylinder.recirculation_length_with_error(x, batches, cylinder.D / 10)
+        bubbles.append(la)
+        errors.append(error)
+    assert np.mean(bubbles) == pytest.approx(0.0847, abs=2e-4)
+    assert np.sqrt(np.mean(np.square(errors))) == pytest.approx(np.std(bubbles), rel=0.05)
+    la, error = cylinder.recirculation_length_with_error(x, np.abs(true) + np.zeros((5, 1)), cylinder.D / 10)
+    assert la == 0.0 and np.isnan(error)
+
+
 def test_the_confined_cylinder_drag_at_a_coarse_resolution():
     """Schaefer & Turek's 2D-1 at 8 particles across D, 4 s (the ramp and 3 s of flow)."""
     r = cylinder.run(n=8, threads=1, t_end=4.0)

@@ -19,8 +19,9 @@ What differs from the benchmark, and why:
 * The fluid starts at rest and the inflow ramps up over RAMP_TIME along half a cosine (the
   atomizer's `ramp_factor`): started with the profile everywhere, the fluid behind the
   cylinder moves off the wall at 0.3 m/s and the run blew up at n = 20 within 0.11 s. The
-  coefficients are means over the second half of the run, when the drag has settled (the
-  record says how well).
+  coefficients and the wake are means over 6-36 s (``T_END``, ``SETTLE_TIME``), with standard
+  errors from five batches of 6 s: the drag settles within 3 s, but the bubble's end wanders
+  on a time of seconds, so only a long window knows it to a per cent or two.
 
 The force on the cylinder is the momentum the scheme exchanges with its wall particles
 (`Simulation.force_on_walls`), the pressure and transport-velocity parts reported apart. n counts
@@ -65,7 +66,18 @@ P_BACK = 0.0
 #: The background pressure the records before stop 30 ran at (a quarter of rho U_m^2).
 P_BACK_BEFORE = 0.25 * RHO0 * U_MAX**2
 RAMP_TIME = 1.0  # [s]: three acoustic crossings of the channel's length, L / c = 0.33 s
-T_END = 6.0  # [s]: 12 convective times D / U_mean; the drag's settling is measured (`run`)
+#: [s]: 72 convective times D / U_mean. The drag settles within 3 s, the bubble does not settle
+#: at all: the particles' noise in the slow flow near its end is slow (the one-second means of u
+#: at the crossing wander by about 0.005 m/s, correlated over 1-3 s and over 0.04 m of the axis),
+#: so the 3 s window of a 6 s run (the default before stop 38) moved the bubble by 7-10 % from one
+#: window to the next. Over 6-36 s its standard error is 1.2-1.9 % (results/open_flow/cylinder_wake).
+T_END = 36.0
+#: [s]: the averages start here, or at half the run if that is earlier (a short test run).
+SETTLE_TIME = 6.0
+#: Batches of the averaging window for the standard errors; the bubble's is given only where a
+#: batch (6 s at T_END) is longer than the noise's correlation time, measured 1-3 s.
+BATCHES = 5
+NOISE_CORRELATION_TIME = 3.0  # [s]
 #: Morris' viscous operator: on the Taylor-Green vortex the paper's Eq. 7 decays 16-17 % too fast
 #: on a deformed lattice (README, Validation), and at Re = 20 the drag is mostly viscous. The
 #: transport velocity (F = 1) regularises the particles: with it C_D is 1.0-1.9 % high at
@@ -75,7 +87,7 @@ T_END = 6.0  # [s]: 12 convective times D / U_mean; the drag's settling is measu
 DEFAULT_NUMERICS = Numerics(viscosity="morris1997", transport_velocity=1.0)
 #: The former default, kept for the records that name it.
 SHIFTING_NUMERICS = Numerics(viscosity="morris1997", shifting=2.0)
-#: Force samples over the run, one every 0.01 s at T_END (about 14 steps at n = 10).
+#: Force samples over the run, one every 0.06 s at T_END (about 80 steps at n = 10).
 SAMPLES = 600
 
 
@@ -132,6 +144,23 @@ def recirculation_length(xs: np.ndarray, u: np.ndarray) -> float:
     return float(x_r - (CENTRE[0] + 0.5 * D))
 
 
+def recirculation_length_with_error(xs: np.ndarray, batch_means: np.ndarray, dx: float) -> tuple[float, float]:
+    """The bubble of the batches' pooled mean profile (``batch_means``: one axis profile u(xs) per
+    batch of equal length) and its standard error [m] by the batch means: the spread of the
+    batches' u at the crossing, over sqrt(batches), divided by the pooled profile's slope there
+    (a least-squares line over +-2 dx). NaN where there is no bubble or the slope is not positive."""
+    mean = batch_means.mean(axis=0)
+    la = recirculation_length(xs, mean)
+    if la == 0.0:
+        return la, float("nan")
+    x_r = la + CENTRE[0] + 0.5 * D
+    near = np.abs(xs - x_r) <= 2.0 * dx
+    slope = np.polyfit(xs[near], mean[near], 1)[0]
+    at_crossing = np.array([np.interp(x_r, xs, b) for b in batch_means])
+    sigma_u = at_crossing.std(ddof=1) / math.sqrt(len(batch_means))
+    return la, float(sigma_u / slope) if slope > 0 else float("nan")
+
+
 def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
         t_end: float = T_END, c: float = C, p_back: float = P_BACK,
         observe: Callable[[Simulation], None] | None = None) -> ValidationResult:
@@ -143,14 +172,16 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
     scale = 0.5 * RHO0 * U_MEAN**2 * D
     times, cd, cl, cd_p, cd_t = [], [], [], [], []
     line = axis_points(scene.dx)
-    u_line = np.zeros(len(line))
-    line_samples = 0
+    t_from = min(SETTLE_TIME, 0.5 * t_end)
+    line_times, u_line = [], []
+    ramped = False
     for k in range(1, SAMPLES + 1):
         # The buffer takes the ramped profile at each sample's start (every 0.01 s, 1 % of the ramp).
         t_next = k * t_end / SAMPLES
-        if sim.time <= RAMP_TIME:
+        if not ramped:  # until the first sample that starts at the ramp's end sets the full profile
+            ramped = sim.time >= RAMP_TIME
             buffer = sim.kind == KIND_CODES["inflow"]
-            speed = ramp_factor(0.5 * (sim.time + min(t_next, RAMP_TIME)), RAMP_TIME)
+            speed = ramp_factor(0.5 * (min(sim.time, RAMP_TIME) + min(t_next, RAMP_TIME)), RAMP_TIME)
             wall_vel = sim.wall_velocity
             wall_vel[buffer, 0] = speed * inflow_profile(sim.positions[buffer, 1])
         sim.advance_to(t_next)
@@ -160,24 +191,26 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
         cl.append(float(f["total"][1] / scale))
         cd_p.append(float(f["pressure"][0] / scale))
         cd_t.append(float(f["transport"][0] / scale))
-        if sim.time > 0.5 * t_end:  # the wake's mean velocity over the averaging window
-            u_line += sim.sample(line)[:, 2]
-            line_samples += 1
+        if sim.time > t_from:  # the wake's velocity over the averaging window
+            line_times.append(sim.time)
+            u_line.append(sim.sample(line)[:, 2])
         if observe is not None:
             observe(sim)
     # The force of one instant carries the particles' acoustic noise (about 10 % of C_D at
     # n = 10, measured): the coefficients and the wake's velocity (for the recirculation
-    # length) are means over the second half of the run; the coefficients' uncertainty is the
-    # standard error of its five blocks' means, their settling the change from the first block
-    # to the last.
-    window = np.asarray(times) > 0.5 * t_end
-    blocks = {name: np.array([b.mean() for b in np.array_split(np.asarray(v)[window], 5)])
+    # length) are means over the window after t_from; each uncertainty is the standard error of
+    # BATCHES batch means, the coefficients' settling the change from the first batch to the last.
+    window = np.asarray(times) > t_from
+    blocks = {name: np.array([b.mean() for b in np.array_split(np.asarray(v)[window], BATCHES)])
               for name, v in (("cd", cd), ("cl", cl), ("cd_p", cd_p), ("cd_t", cd_t))}
     cd_mean, cl_mean = float(blocks["cd"].mean()), float(blocks["cl"].mean())
-    la = recirculation_length(line[:, 0], u_line / max(line_samples, 1))
+    wake_batches = np.array([b.mean(axis=0) for b in np.array_split(np.asarray(u_line), BATCHES)])
+    la, la_error = recirculation_length_with_error(line[:, 0], wake_batches, scene.dx)
+    if (t_end - t_from) / BATCHES < NOISE_CORRELATION_TIME:
+        la_error = None  # batches shorter than the noise's correlation time: no honest error bar
     return ValidationResult(
         name="cylinder", n=n, particles=sim.n_particles, steps=sim.steps, wall_s=time.perf_counter() - t0,
-        metric="|C_D / 5.58 - 1|, C_D the mean over the second half of the run",
+        metric="|C_D / 5.58 - 1|, C_D the mean after min(6 s, half the run)",
         error=abs(cd_mean / CD_REFERENCE - 1.0), reference=REFERENCE, threads=sim.threads,
         extra={"drag_coefficient": cd_mean, "drag_coefficient_spread": float(blocks["cd"].std(ddof=1) / math.sqrt(5)),
                "drag_change_over_window": float(blocks["cd"][-1] - blocks["cd"][0]) / abs(cd_mean),
@@ -186,5 +219,6 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
                "drag_noise_rms": float(np.std(np.asarray(cd)[window])),
                "lift_coefficient": cl_mean, "lift_coefficient_spread": float(blocks["cl"].std(ddof=1) / math.sqrt(5)),
                "recirculation_length_m": la, "recirculation_length_error": abs(la / LA_REFERENCE - 1.0),
+               "recirculation_length_standard_error_m": la_error, "averaged_from_s": t_from,
                "drag_history": {"t_s": times, "c_d": cd, "c_l": cl}, "fluid_particles_end": int(sim.fluid.sum()),
                "t_end_s": t_end, "p_back_pa": p_back, "mach": U_MAX / c, "reynolds": U_MEAN * D / NU})

@@ -1,8 +1,9 @@
 """Does the 2D-1 wake still grow when `cylinder` measures it?  The recirculation length over time.
 
-`sphstudy validate cylinder` averages the wake's u on the axis over the second half of its 6 s
-(12 convective times D / U_mean after a 1 s ramp) and finds the bubble 6-9 % shorter than the
-benchmark's 0.0847 m at N = 15-30, while C_D is within 1 %. The bubble of a start from rest
+`sphstudy validate cylinder` averaged the wake's u on the axis over the second half of its 6 s
+(12 convective times D / U_mean after a 1 s ramp) until stop 38 and found the bubble 6-9 % shorter
+than the benchmark's 0.0847 m at N = 15-30, while C_D is within 1 %; since then it runs 36 s and
+averages over 6-36 s, which these records' 36 s runs showed to be needed (uncertainty.py). The bubble of a start from rest
 grows on the viscous time D^2 / nu = 10 s as well as the convective 0.5 s, so it may not have
 settled by 3 s. This runs the same case for longer and measures the bubble, and the drag, over
 windows of the run (each window's mean u on the axis, the same reading as `cylinder.run`'s).
