@@ -16,9 +16,12 @@ of the run), pools the windows after T_FROM into B batches of equal length, and 
   the lag-one correlation of the batch means);
 * the batches' own L_a, for the eye.
 
-    python -P results/open_flow/cylinder_wake/uncertainty.py RECORDS.jsonl T_FROM B
+    python -P results/open_flow/cylinder_wake/uncertainty.py RECORDS.jsonl T_FROM B [PNG]
 
-RECORDS.jsonl: lines of settling.py (results/open_flow/cylinder_wake/settling.jsonl).
+RECORDS.jsonl: lines of settling.py (results/open_flow/cylinder_wake/settling.jsonl). With PNG,
+the records that split (three or more N) are also fitted as L_a = L_inf - a / N, weighted by
+their errors (the first-order convergence a particle approximation of the wall gives), and
+drawn with the fit against 1 / N beside the benchmark's range.
 """
 
 from __future__ import annotations
@@ -56,10 +59,48 @@ def bubble_with_error(record: dict, t_from: float, batches: int) -> dict:
     }
 
 
+def first_order_fit(results: list[dict]) -> tuple[float, float, float]:
+    """L_inf, its standard error and a of L_a = L_inf - a / N, weighted least squares."""
+    inv_n = np.array([1.0 / r["n"] for r in results])
+    la = np.array([r["recirculation_length_m"] for r in results])
+    sigma = np.array([r["standard_error_m"] for r in results])
+    design = np.column_stack([np.ones_like(inv_n), -inv_n]) / sigma[:, None]
+    coefficients, *_ = np.linalg.lstsq(design, la / sigma, rcond=None)
+    covariance = np.linalg.inv(design.T @ design)
+    return float(coefficients[0]), float(np.sqrt(covariance[0, 0])), float(coefficients[1])
+
+
+def plot(results: list[dict], png: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    l_inf, l_inf_error, a = first_order_fit(results)
+    fig, ax = plt.subplots(figsize=(5.5, 3.8), constrained_layout=True)
+    inv_n = np.array([1.0 / r["n"] for r in results])
+    ax.errorbar(inv_n, [r["recirculation_length_m"] for r in results], [r["standard_error_m"] for r in results],
+                fmt="o", capsize=4, label=f"{results[0]['t_from_s']:g}-{results[0]['t_to_s']:g} s, +- one standard error")
+    for r, x in zip(results, inv_n):
+        ax.annotate(f"N = {r['n']}", (x, r["recirculation_length_m"]), textcoords="offset points", xytext=(6, -12))
+    grid = np.linspace(0.0, inv_n.max() * 1.05, 50)
+    ax.plot(grid, l_inf - a * grid, "--", label=f"L_inf - a / N: L_inf = {l_inf:.4f} +- {l_inf_error:.4f} m")
+    ax.axhspan(0.0842, 0.0852, color="grey", alpha=0.3, label="benchmark 0.0842-0.0852 m")
+    ax.axhspan(0.95 * cylinder.LA_REFERENCE, 1.05 * cylinder.LA_REFERENCE, color="grey", alpha=0.1,
+               label="0.0847 m +- 5 % (issue 12)")
+    ax.set(xlabel="1 / N (N particles across D)", ylabel="recirculation length L_a [m]", xlim=(0.0, None),
+           title="2D-1: the bubble against the resolution")
+    ax.legend(fontsize=7, loc="lower left")
+    fig.savefig(png, dpi=120)
+    print(f"first-order fit over N = {', '.join(str(r['n']) for r in results)}: L_inf = {l_inf:.4f} +- "
+          f"{l_inf_error:.4f} m ({l_inf / cylinder.LA_REFERENCE - 1:+.1%}), a = {a:.3f} m; drawn in {png}")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
+    if len(sys.argv) not in (4, 5):
         raise SystemExit(__doc__)
     path, t_from, batches = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+    results = []
     for line in open(path):
         record = json.loads(line)
         try:
@@ -67,8 +108,14 @@ if __name__ == "__main__":
         except ValueError as exc:
             print(f"N = {record['n']}, T_END = {record['t_end_s']:g} s: {exc}")
             continue
+        results.append(r)
         print(f"N = {r['n']}, {r['t_from_s']:g}-{r['t_to_s']:g} s in {batches} batches: L_a = {r['recirculation_length_m']:.4f}"
               f" +- {r['standard_error_m']:.4f} m ({r['against_reference']:+.1%} against 0.0847 m); slope"
               f" {r['slope_per_s']:.3f} 1/s; batch means of u there {r['u_at_crossing_batch_means_m_s']} m/s"
               f" (lag-one correlation {r['batch_means_lag_one_correlation']:+.2f}); the batches' own L_a"
               f" {r['batch_recirculation_lengths_m']} m")
+    if len(sys.argv) == 5:
+        by_n = {r["n"]: r for r in results}  # one record per N: the last of each
+        if len(by_n) < 3:
+            raise SystemExit(f"a convergence fit needs three resolutions, these records give {sorted(by_n)}")
+        plot([by_n[n] for n in sorted(by_n)], sys.argv[4])
