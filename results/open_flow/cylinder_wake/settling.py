@@ -8,7 +8,10 @@ grows on the viscous time D^2 / nu = 10 s as well as the convective 0.5 s, so it
 settled by 3 s. This runs the same case for longer and measures the bubble, and the drag, over
 windows of the run (each window's mean u on the axis, the same reading as `cylinder.run`'s).
 
-    python -P results/open_flow/cylinder_wake/settling.py N T_END [WINDOW]    # 15 12 1
+    python -P results/open_flow/cylinder_wake/settling.py N T_END [WINDOW [SAMPLES]]    # 15 12 1
+
+SAMPLES (default `cylinder.SAMPLES`, 600) sets how many force samples, and so wake samples, the
+run takes: 600 over 36 s is one every 0.06 s, 1800 one every 0.02 s.
 
 One JSON line on stdout (append it to settling.jsonl).
 """
@@ -26,6 +29,8 @@ from sphstudy.cases import cylinder
 def main(argv: list[str]) -> dict:
     n, t_end = int(argv[0]), float(argv[1])
     window = float(argv[2]) if len(argv) > 2 else 1.0
+    if len(argv) > 3:
+        cylinder.SAMPLES = int(argv[3])
     line = cylinder.axis_points(cylinder.D / n)
     edges = np.arange(0.0, t_end + 1e-9, window)
     sums = np.zeros((len(edges) - 1, len(line)))
@@ -46,7 +51,7 @@ def main(argv: list[str]) -> dict:
         windows.append({"t_from_s": float(edges[k]), "t_to_s": float(edges[k + 1]),
                         "recirculation_length_m": la, "c_d": float(cd[in_k].mean()),
                         "u_axis_m_s": (sums[k] / max(counts[k], 1)).round(6).tolist()})
-    return {"n": n, "t_end_s": t_end, "window_s": window, "p_back_pa": result.extra["p_back_pa"],
+    return {"n": n, "t_end_s": t_end, "window_s": window, "samples": cylinder.SAMPLES, "p_back_pa": result.extra["p_back_pa"],
             "c_d_second_half": result.extra["drag_coefficient"],
             "recirculation_length_second_half_m": result.extra["recirculation_length_m"],
             "reference_recirculation_length_m": cylinder.LA_REFERENCE,

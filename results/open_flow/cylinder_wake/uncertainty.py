@@ -19,7 +19,7 @@ of the run), pools the windows after T_FROM into B batches of equal length, and 
     python -P results/open_flow/cylinder_wake/uncertainty.py RECORDS.jsonl T_FROM B [PNG]
 
 RECORDS.jsonl: lines of settling.py (results/open_flow/cylinder_wake/settling.jsonl). With PNG,
-the records that split (three or more N) are also fitted as L_a = L_inf - a / N, weighted by
+the records that split (three or more N; each realisation a point) are also fitted as L_a = L_inf - a / N, weighted by
 their errors (the first-order convergence a particle approximation of the wall gives), and
 drawn with the fit against 1 / N beside the benchmark's range.
 """
@@ -81,8 +81,12 @@ def plot(results: list[dict], png: str) -> None:
     inv_n = np.array([1.0 / r["n"] for r in results])
     ax.errorbar(inv_n, [r["recirculation_length_m"] for r in results], [r["standard_error_m"] for r in results],
                 fmt="o", capsize=4, label=f"{results[0]['t_from_s']:g}-{results[0]['t_to_s']:g} s, +- one standard error")
+    runs = {}
     for r, x in zip(results, inv_n):
-        ax.annotate(f"N = {r['n']}", (x, r["recirculation_length_m"]), textcoords="offset points", xytext=(6, -12))
+        runs.setdefault(r["n"], []).append((x, r["recirculation_length_m"]))
+    for n, points in runs.items():
+        label = f"N = {n}" + (f" ({len(points)} runs)" if len(points) > 1 else "")
+        ax.annotate(label, points[0], textcoords="offset points", xytext=(6, -12))
     grid = np.linspace(0.0, inv_n.max() * 1.05, 50)
     ax.plot(grid, l_inf - a * grid, "--", label=f"L_inf - a / N: L_inf = {l_inf:.4f} +- {l_inf_error:.4f} m")
     ax.axhspan(0.0842, 0.0852, color="grey", alpha=0.3, label="benchmark 0.0842-0.0852 m")
@@ -115,7 +119,7 @@ if __name__ == "__main__":
               f" (lag-one correlation {r['batch_means_lag_one_correlation']:+.2f}); the batches' own L_a"
               f" {r['batch_recirculation_lengths_m']} m")
     if len(sys.argv) == 5:
-        by_n = {r["n"]: r for r in results}  # one record per N: the last of each
-        if len(by_n) < 3:
-            raise SystemExit(f"a convergence fit needs three resolutions, these records give {sorted(by_n)}")
-        plot([by_n[n] for n in sorted(by_n)], sys.argv[4])
+        # Every record is a point of its own: two realisations at one N weigh as two.
+        if len({r["n"] for r in results}) < 3:
+            raise SystemExit(f"a convergence fit needs three resolutions, these records give {sorted({r['n'] for r in results})}")
+        plot(sorted(results, key=lambda r: r["n"]), sys.argv[4])
