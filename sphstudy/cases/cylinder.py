@@ -173,10 +173,10 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
     times, cd, cl, cd_p, cd_t = [], [], [], [], []
     line = axis_points(scene.dx)
     t_from = min(SETTLE_TIME, 0.5 * t_end)
-    line_times, u_line = [], []
+    u_line = []
     ramped = False
     for k in range(1, SAMPLES + 1):
-        # The buffer takes the ramped profile at each sample's start (every 0.01 s, 1 % of the ramp).
+        # The buffer takes the ramped profile at each sample's start (every t_end / SAMPLES: 0.06 s at T_END).
         t_next = k * t_end / SAMPLES
         if not ramped:  # until the first sample that starts at the ramp's end sets the full profile
             ramped = sim.time >= RAMP_TIME
@@ -192,7 +192,6 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
         cd_p.append(float(f["pressure"][0] / scale))
         cd_t.append(float(f["transport"][0] / scale))
         if sim.time > t_from:  # the wake's velocity over the averaging window
-            line_times.append(sim.time)
             u_line.append(sim.sample(line)[:, 2])
         if observe is not None:
             observe(sim)
@@ -206,18 +205,18 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
     cd_mean, cl_mean = float(blocks["cd"].mean()), float(blocks["cl"].mean())
     wake_batches = np.array([b.mean(axis=0) for b in np.array_split(np.asarray(u_line), BATCHES)])
     la, la_error = recirculation_length_with_error(line[:, 0], wake_batches, scene.dx)
-    if (t_end - t_from) / BATCHES < NOISE_CORRELATION_TIME:
-        la_error = None  # batches shorter than the noise's correlation time: no honest error bar
+    if (t_end - t_from) / BATCHES < NOISE_CORRELATION_TIME or not math.isfinite(la_error):
+        la_error = None  # batches shorter than the noise's correlation time (or no bubble): no error bar
     return ValidationResult(
         name="cylinder", n=n, particles=sim.n_particles, steps=sim.steps, wall_s=time.perf_counter() - t0,
         metric="|C_D / 5.58 - 1|, C_D the mean after min(6 s, half the run)",
         error=abs(cd_mean / CD_REFERENCE - 1.0), reference=REFERENCE, threads=sim.threads,
-        extra={"drag_coefficient": cd_mean, "drag_coefficient_spread": float(blocks["cd"].std(ddof=1) / math.sqrt(5)),
+        extra={"drag_coefficient": cd_mean, "drag_coefficient_spread": float(blocks["cd"].std(ddof=1) / math.sqrt(BATCHES)),
                "drag_change_over_window": float(blocks["cd"][-1] - blocks["cd"][0]) / abs(cd_mean),
                "drag_coefficient_pressure_part": float(blocks["cd_p"].mean()),
                "drag_coefficient_transport_part": float(blocks["cd_t"].mean()),
                "drag_noise_rms": float(np.std(np.asarray(cd)[window])),
-               "lift_coefficient": cl_mean, "lift_coefficient_spread": float(blocks["cl"].std(ddof=1) / math.sqrt(5)),
+               "lift_coefficient": cl_mean, "lift_coefficient_spread": float(blocks["cl"].std(ddof=1) / math.sqrt(BATCHES)),
                "recirculation_length_m": la, "recirculation_length_error": abs(la / LA_REFERENCE - 1.0),
                "recirculation_length_standard_error_m": la_error, "averaged_from_s": t_from,
                "drag_history": {"t_s": times, "c_d": cd, "c_l": cl}, "fluid_particles_end": int(sim.fluid.sum()),
