@@ -144,21 +144,29 @@ def recirculation_length(xs: np.ndarray, u: np.ndarray) -> float:
     return float(x_r - (CENTRE[0] + 0.5 * D))
 
 
-def recirculation_length_with_error(xs: np.ndarray, batch_means: np.ndarray, dx: float) -> tuple[float, float]:
+def bubble_crossing(xs: np.ndarray, batch_means: np.ndarray, dx: float) -> tuple[float, float, np.ndarray]:
     """The bubble of the batches' pooled mean profile (``batch_means``: one axis profile u(xs) per
-    batch of equal length) and its standard error [m] by the batch means: the spread of the
-    batches' u at the crossing, over sqrt(batches), divided by the pooled profile's slope there
-    (a least-squares line over +-2 dx). NaN where there is no bubble or the slope is not positive."""
+    batch of equal length), the pooled profile's slope at its end [1/s] (a least-squares line
+    over +-2 dx) and each batch's u there [m/s]; slope and u are NaN where there is no bubble."""
     mean = batch_means.mean(axis=0)
     la = recirculation_length(xs, mean)
     if la == 0.0:
-        return la, float("nan")
+        return la, float("nan"), np.full(len(batch_means), np.nan)
     x_r = la + CENTRE[0] + 0.5 * D
     near = np.abs(xs - x_r) <= 2.0 * dx
-    slope = np.polyfit(xs[near], mean[near], 1)[0]
-    at_crossing = np.array([np.interp(x_r, xs, b) for b in batch_means])
-    sigma_u = at_crossing.std(ddof=1) / math.sqrt(len(batch_means))
-    return la, float(sigma_u / slope) if slope > 0 else float("nan")
+    slope = float(np.polyfit(xs[near], mean[near], 1)[0])
+    return la, slope, np.array([np.interp(x_r, xs, b) for b in batch_means])
+
+
+def recirculation_length_with_error(xs: np.ndarray, batch_means: np.ndarray, dx: float) -> tuple[float, float]:
+    """The bubble of the batches' pooled mean profile and its standard error [m] by the batch
+    means: the spread of the batches' u at the crossing, over sqrt(batches), divided by the
+    pooled profile's slope there (`bubble_crossing`). NaN where there is no bubble or the slope
+    is not positive."""
+    la, slope, at_crossing = bubble_crossing(xs, batch_means, dx)
+    if not slope > 0:
+        return la, float("nan")
+    return la, float(at_crossing.std(ddof=1) / math.sqrt(len(batch_means)) / slope)
 
 
 def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,

@@ -43,10 +43,7 @@ def bubble_with_error(record: dict, t_from: float, batches: int) -> dict:
     batch_means = profiles.reshape(batches, -1, x.size).mean(axis=1)
     dx = cylinder.D / record["n"]
     la, error = cylinder.recirculation_length_with_error(x, batch_means, dx)
-    x_r = la + cylinder.CENTRE[0] + 0.5 * cylinder.D
-    near = np.abs(x - x_r) <= 2.0 * dx
-    slope = np.polyfit(x[near], batch_means.mean(axis=0)[near], 1)[0]
-    at_crossing = np.array([np.interp(x_r, x, b) for b in batch_means])
+    _, slope, at_crossing = cylinder.bubble_crossing(x, batch_means, dx)
     # Two or three batches give one or two pairs: no correlation to speak of.
     lag_one = float(np.corrcoef(at_crossing[:-1], at_crossing[1:])[0, 1]) if batches >= 4 else float("nan")
     return {
