@@ -1,6 +1,6 @@
 """What the co-flow's RMS on the LDA line is made of: flow or particle noise.
 
-    python -P results/study/coflow_noise.py PG6 PG8 AG4 > results/study/coflow_noise.txt
+    python -P results/study/coflow_noise.py PG6 PG8 AG4 AG6 > results/study/coflow_noise.txt
 
 Issue 12's co-flow measure is the RMS of u and v at 4 <= |y| <= 5 mm on the LDA line, where the
 entrained gas flows slowly beside the jets. A fluctuation of the flow there (the jets' large
