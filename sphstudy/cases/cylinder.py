@@ -169,6 +169,16 @@ def recirculation_length_with_error(xs: np.ndarray, batch_means: np.ndarray, dx:
     return la, float(at_crossing.std(ddof=1) / math.sqrt(len(batch_means)) / slope)
 
 
+def apply_inflow_ramp(sim: Simulation, t_next: float) -> bool:
+    """Give the inflow buffer the ramped profile for the sample from ``sim.time`` to ``t_next``
+    (the ramp's mean over it); True once the sample starts at the ramp's end, when the profile
+    set is the full one and later samples need no call."""
+    buffer = sim.kind == KIND_CODES["inflow"]
+    speed = ramp_factor(0.5 * (min(sim.time, RAMP_TIME) + min(t_next, RAMP_TIME)), RAMP_TIME)
+    sim.wall_velocity[buffer, 0] = speed * inflow_profile(sim.positions[buffer, 1])
+    return sim.time >= RAMP_TIME
+
+
 def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = None,
         t_end: float = T_END, c: float = C, p_back: float = P_BACK,
         observe: Callable[[Simulation], None] | None = None) -> ValidationResult:
@@ -186,12 +196,8 @@ def run(n: int = 10, threads: int | None = None, numerics: Numerics | None = Non
     for k in range(1, SAMPLES + 1):
         # The buffer takes the ramped profile at each sample's start (every t_end / SAMPLES: 0.06 s at T_END).
         t_next = k * t_end / SAMPLES
-        if not ramped:  # until the first sample that starts at the ramp's end sets the full profile
-            ramped = sim.time >= RAMP_TIME
-            buffer = sim.kind == KIND_CODES["inflow"]
-            speed = ramp_factor(0.5 * (min(sim.time, RAMP_TIME) + min(t_next, RAMP_TIME)), RAMP_TIME)
-            wall_vel = sim.wall_velocity
-            wall_vel[buffer, 0] = speed * inflow_profile(sim.positions[buffer, 1])
+        if not ramped:
+            ramped = apply_inflow_ramp(sim, t_next)
         sim.advance_to(t_next)
         f = sim.force_on_walls(cylinder_particles(sim))
         times.append(sim.time)

@@ -44,11 +44,7 @@ def main(argv: list[str]) -> dict:
     for k in range(1, samples + 1):
         t_next = k * t_end / samples
         if not ramped:  # the ramp exactly as cylinder.run applies it
-            ramped = sim.time >= cylinder.RAMP_TIME
-            buffer = sim.kind == cylinder.KIND_CODES["inflow"]
-            speed = cylinder.ramp_factor(0.5 * (min(sim.time, cylinder.RAMP_TIME) + min(t_next, cylinder.RAMP_TIME)),
-                                         cylinder.RAMP_TIME)
-            sim.wall_velocity[buffer, 0] = speed * cylinder.inflow_profile(sim.positions[buffer, 1])
+            ramped = cylinder.apply_inflow_ramp(sim, t_next)
         if t_next > t_stop + 1e-9:
             break
         sim.advance_to(t_next)

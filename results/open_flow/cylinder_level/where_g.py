@@ -55,12 +55,8 @@ def main(n: int, t_end: float) -> None:
     while sim.time < t_end - 1e-12:
         k += 1
         t_next = k * 0.06
-        if not ramped:  # the ramp exactly as cylinder.run applies it at 0.06 s samples
-            ramped = sim.time >= cylinder.RAMP_TIME
-            buffer = sim.kind == cylinder.KIND_CODES["inflow"]
-            speed = cylinder.ramp_factor(0.5 * (min(sim.time, cylinder.RAMP_TIME) + min(t_next, cylinder.RAMP_TIME)),
-                                         cylinder.RAMP_TIME)
-            sim.wall_velocity[buffer, 0] = speed * cylinder.inflow_profile(sim.positions[buffer, 1])
+        if not ramped:  # the ramp exactly as cylinder.run applies it
+            ramped = cylinder.apply_inflow_ramp(sim, t_next)
         sim.advance_to(t_next)
     report(sim, f"N = {n}, t = {sim.time:g} s")
 
