@@ -12,7 +12,10 @@ the RMS over U_g; the share of its variance below 500 Hz, 2 kHz and 5 kHz (Welch
 segments; the line is sampled at 20 kHz, so faster noise folds into the band: white noise gives
 0.05, 0.20 and 0.50, printed beside them); the
 correlation between the band's innermost point and points 0.125-1 mm further out; and between
-the upper and lower band, 8-10 mm apart, which only a flow can correlate.
+the upper and lower band, 8-10 mm apart, which only a flow can correlate. Then the same RMS,
+spectral share and correlations on the way in from the band to the upper jet's outer shear
+layer (its u-RMS peak between 2 and 3 mm, and 3.0, 3.5 mm), which shows whether the band's
+fluctuation is the layer's carried outwards or made in the co-flow itself.
 """
 
 from __future__ import annotations
@@ -61,6 +64,27 @@ def describe(case: str) -> list[str]:
         lines += [f"  {name}: RMS {rms:.2f} m/s = {rms / U_g * 100:.2f} % of U_g; variance {shares}",
                   f"     correlation with y = {y[inner_upper] * 1e3:g} mm: {correlations}; "
                   f"with the lower band's y = {y[inner_lower] * 1e3:g} mm: {across:+.2f}"]
+    lines += towards_the_jet(ds, U_g, fs, dy)
+    return lines
+
+
+def towards_the_jet(ds: xr.Dataset, U_g: float, fs: float, dy: float) -> list[str]:
+    """The fluctuation at the upper jet's outer shear layer and between it and the band."""
+    y = ds["line_y"].values
+    u = ds["u"].values - ds["u"].values.mean(axis=0)
+    layer = np.flatnonzero((y > 2e-3) & (y < 3e-3))
+    peak = int(layer[np.argmax(u[:, layer].std(axis=0))])
+    lines = [f"  towards the jet (the outer shear layer's u-RMS peak at y = {y[peak] * 1e3:g} mm):"]
+    for i in (peak, int(np.argmin(np.abs(y - 3.0e-3))), int(np.argmin(np.abs(y - 3.5e-3)))):
+        for name in ("u", "v"):
+            a = ds[name].values[:, i] - ds[name].values[:, i].mean()
+            f, power = signal.welch(a, fs=fs, nperseg=256)
+            low = np.trapezoid(power[f <= CUTOFFS_HZ[1]], f[f <= CUTOFFS_HZ[1]]) / np.trapezoid(power, f)
+            a_all = ds[name].values - ds[name].values.mean(axis=0)
+            correlations = ", ".join(f"{np.corrcoef(a, a_all[:, i + k])[0, 1]:+.2f}"
+                                     for k in (int(round(s / dy)) for s in SEPARATIONS_M) if i + k < y.size)
+            lines.append(f"    y = {y[i] * 1e3:g} mm, {name}: RMS {a.std() / U_g * 100:.2f} % of U_g; variance"
+                         f" {low:.2f} below {CUTOFFS_HZ[1]:g} Hz; correlation 0.125, 0.25, 0.5, 1 mm out: {correlations}")
     return lines
 
 
