@@ -80,10 +80,29 @@ def _global_lattice(lo: np.ndarray, hi: np.ndarray, dx: float) -> np.ndarray:
     return pts[keep]
 
 
-def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float) -> dict:
+def _aligned_wall_layers(section: Duct, x_from: float, dx: float, support: float) -> np.ndarray:
+    """Wall points of an inclined section on lines parallel to its two walls, spacing dx along
+    and across (the first line half a spacing behind each wall), from x = x_from to the face."""
+    layers = int(math.ceil(support / dx))
+    offsets = (np.arange(layers) + 0.5) * dx
+    n = np.concatenate([-offsets, section.width + offsets])
+    d, e = np.asarray(section.direction), section.normal
+    # Every s whose point on any of the lines can lie in x_from <= x < 0.
+    x_of = lambda s, nn: s * d[0] + nn * e[0]  # noqa: E731 (the origin is on the face, x = 0)
+    reach = [(x_from - nn * e[0]) / d[0] for nn in n] + [(-nn * e[0]) / d[0] for nn in n]
+    s = (np.arange(int(np.floor(min(reach) / dx)) - 1, int(np.ceil(max(reach) / dx)) + 1) + 0.5) * dx
+    S, N = np.meshgrid(s, n, indexing="ij")
+    pts = section.to_global(S.ravel(), N.ravel())
+    keep = (x_of(S.ravel(), N.ravel()) >= x_from) & (pts[:, 0] < 0.0)
+    return pts[keep]
+
+
+def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
+                    aligned_inclined_walls: bool = False) -> dict:
     """A duct on the global lattice: fluid, the inflow buffer upstream of x = x_stop - length
     (its inlet section runs along x), and the wall layers (points outside the duct within one
-    support of its particles)."""
+    support of its particles). With ``aligned_inclined_walls`` an inclined exit section's wall
+    layers lie on lines parallel to its walls instead of the lattice's staircase."""
     x0 = duct.x_stop - duct.length - buffer_len
     # The inlet section runs along x from the face's x = 0, so s = x there.
     corners = [duct.to_global(np.array([x0, x0, duct.x_stop, duct.x_stop]), np.array([0.0, duct.width, 0.0, duct.width]))]
@@ -109,6 +128,32 @@ def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float) ->
     kind[band] = KIND_CODES["fluid"]
     kind[buffer] = KIND_CODES["inflow"]
     kind[near] = KIND_CODES["wall"]
+    if aligned_inclined_walls and duct.exit_section is not None:
+        # A lattice wall along an inclined wall is a staircase, rough at the particle scale: the
+        # flow past it is agitated (AG6 at 0.3 mm over 1-3 ms: the particles' velocity about
+        # their neighbours' mean 0.08 U_g in the straight section, 0.37-0.45 U_g in the inclined
+        # one; docs/open_flows.md). Its strips behind the two walls, from the bend to one support
+        # before the face, take aligned layers instead. Carried to the face, they let duct gas
+        # behind the inner lip at the start (measured at 0.4 and 0.2025 mm), so the face's
+        # support keeps the lattice's walls. A lattice point of a strip is replaced where an
+        # aligned point lies within 0.75 dx (every point of the strip's inside has one within
+        # dx / sqrt 2), the others stay; an aligned point nearer than dx / 2 to a kept point is
+        # left out.
+        e = duct.exit_section
+        _, n_e = e.local(pts)
+        strip = near & (pts[:, 0] >= duct.x_stop) & (((n_e < 0) & (n_e >= -support)) |
+                                                     ((n_e > e.width) & (n_e <= e.width + support)))
+        aligned = _aligned_wall_layers(e, duct.x_stop, dx, support)
+        aligned = aligned[aligned[:, 0] < -support]
+        covered = cKDTree(aligned).query(pts[strip], k=1, distance_upper_bound=0.75 * dx)[0] < 0.75 * dx
+        kind[np.flatnonzero(strip)[covered]] = -1
+        kept = pts[kind >= 0]
+        clear = cKDTree(kept).query(aligned, k=1, distance_upper_bound=0.5 * dx)[0] >= 0.5 * dx
+        near_fluid = cKDTree(members).query(aligned, k=1, distance_upper_bound=support)[0] < support
+        aligned = aligned[clear & near_fluid & ~duct.contains(aligned, eps=-1e-9 * dx)]
+        pts = np.concatenate([pts, aligned])
+        kind = np.concatenate([kind, np.full(len(aligned), KIND_CODES["wall"])])
+        band = np.concatenate([band, np.zeros(len(aligned), dtype=bool)])
     keep = kind >= 0
     return {"pos": pts[keep], "kind": kind[keep], "inside": band[keep], "edge_x": x0 + buffer_len}
 
@@ -164,7 +209,7 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
 
     inflows, duct_of_group, centre = [], {}, {}
     for duct in geo.ducts:
-        d = _duct_particles(duct, dx, support, buffer_len)
+        d = _duct_particles(duct, dx, support, buffer_len, sch.aligned_inclined_walls)
         fluid = d["kind"] == KIND_CODES["fluid"]
         inlet = fluid & (d["pos"][:, 0] < duct.x_stop)
         if sch.inflow_profile_on_lattice and duct.profile == "power7":

@@ -57,6 +57,13 @@ class Scheme:
     # Off by default: on PG6 at 0.2025 mm it left the exit peak as it was (0.868 of 8/7 U_g on the
     # LDA line either way; the duct forgets its inflow's shape within 10 mm; README, duct widths).
     inflow_profile_on_lattice: bool = False
+    # The wall layers of the angle nozzle's inclined gas sections on lines parallel to their walls
+    # from the bend to one support before the face, instead of the global lattice's staircase
+    # (scene._aligned_wall_layers). Off in every scheme: measured on AG6 (docs/open_flows.md,
+    # "The angle nozzle's inclined walls") it calms the inclined section's gas, but its seam with
+    # the lattice's walls kept at the face lowers the jets' u on the LDA line, and layers carried
+    # to the face let duct gas behind the inner lip.
+    aligned_inclined_walls: bool = False
 
     def __post_init__(self) -> None:
         if self.outlet not in OUTLETS:
@@ -69,8 +76,9 @@ class Scheme:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 100):
                 raise ValueError(f"Scheme.{name} = {v!r} is out of range: allowed [0, 100]")
-        if not isinstance(self.inflow_profile_on_lattice, bool):
-            raise ValueError(f"Scheme.inflow_profile_on_lattice = {self.inflow_profile_on_lattice!r}: allowed True or False")
+        for name in ("inflow_profile_on_lattice", "aligned_inclined_walls"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"Scheme.{name} = {getattr(self, name)!r}: allowed True or False")
         if self.outlet == "characteristic" and not self.outlet_relax_crossings > 0:
             raise ValueError("Scheme.outlet_relax_crossings must be > 0 with the characteristic outlet: "
                              f"allowed (0, 100], got {self.outlet_relax_crossings!r}")
