@@ -60,9 +60,10 @@ class Scheme:
     # The wall layers of the angle nozzle's inclined gas sections on lines parallel to their walls
     # from the bend to one support before the face, instead of the global lattice's staircase
     # (scene._aligned_wall_layers). Off in every scheme: measured on AG6 (docs/open_flows.md,
-    # "The angle nozzle's inclined walls") it calms the inclined section's gas, but its seam with
-    # the lattice's walls kept at the face lowers the jets' u on the LDA line, and layers carried
-    # to the face let duct gas behind the inner lip.
+    # "The angle nozzle's inclined walls") it halves the inclined section's agitation, but its
+    # seam with the lattice's walls kept at the face turns the jets at 0.3 mm and leaves half the
+    # co-flow's gain at 0.2025 mm (4.40 -> 3.94 % of U_g); layers carried to the face gain more
+    # (3.34 %) but let gas behind the inner lip at the start.
     aligned_inclined_walls: bool = False
 
     def __post_init__(self) -> None:
