@@ -87,14 +87,13 @@ def _aligned_wall_layers(section: Duct, x_from: float, dx: float, support: float
     offsets = (np.arange(layers) + 0.5) * dx
     n = np.concatenate([-offsets, section.width + offsets])
     d, e = np.asarray(section.direction), section.normal
-    # Every s whose point on any of the lines can lie in x_from <= x < 0.
-    x_of = lambda s, nn: s * d[0] + nn * e[0]  # noqa: E731 (the origin is on the face, x = 0)
+    # Every s whose point on any of the lines can lie in x_from <= x < 0 (the origin is on the
+    # face, x = 0, so x = s d_x + n e_x).
     reach = [(x_from - nn * e[0]) / d[0] for nn in n] + [(-nn * e[0]) / d[0] for nn in n]
     s = (np.arange(int(np.floor(min(reach) / dx)) - 1, int(np.ceil(max(reach) / dx)) + 1) + 0.5) * dx
     S, N = np.meshgrid(s, n, indexing="ij")
     pts = section.to_global(S.ravel(), N.ravel())
-    keep = (x_of(S.ravel(), N.ravel()) >= x_from) & (pts[:, 0] < 0.0)
-    return pts[keep]
+    return pts[(pts[:, 0] >= x_from) & (pts[:, 0] < 0.0)]
 
 
 def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
