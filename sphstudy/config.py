@@ -265,6 +265,14 @@ class OutletSpec:
             _check_range("OutletSpec", "relax_time", self.relax_time, 0.0, None, lo_open=True, unit="s")
 
 
+def _is_mouth(m) -> bool:
+    def real(v):
+        return isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, (bool, np.bool_)) \
+            and math.isfinite(float(v))
+    return (isinstance(m, tuple) and len(m) == 3 and isinstance(m[0], (int, np.integer))
+            and not isinstance(m[0], (bool, np.bool_)) and m[0] > 0 and real(m[1]) and real(m[2]) and m[1] < m[2])
+
+
 @dataclass(frozen=True)
 class OpenBoundaries:
     """Inlets, an outlet and the x [m] beyond which duct fluid joins group 0 (see
@@ -273,6 +281,10 @@ class OpenBoundaries:
     inflows: tuple[InflowSpec, ...] = ()
     outlet: OutletSpec | None = None
     release_x: float = math.inf
+    # (group, y_lo, y_hi) [m] of each duct on the release plane: group-0 fluid more than
+    # return_depth [m] behind the plane within a span takes that duct's group again.
+    mouths: tuple[tuple[int, float, float], ...] = ()
+    return_depth: float = 0.0
 
     def __post_init__(self) -> None:
         if not all(isinstance(b, InflowSpec) for b in self.inflows):
@@ -282,6 +294,15 @@ class OpenBoundaries:
         if not (isinstance(self.release_x, (int, float, np.floating, np.integer)) and not math.isnan(self.release_x)
                 and self.release_x != -math.inf):
             raise ValueError(f"OpenBoundaries.release_x = {self.release_x!r} m is out of range: allowed (-inf, inf] m")
+        if not isinstance(self.mouths, tuple):
+            raise ValueError(f"OpenBoundaries.mouths = {self.mouths!r} must be a tuple of (group, y_lo, y_hi)")
+        for m in self.mouths:
+            if not _is_mouth(m):
+                raise ValueError(f"OpenBoundaries.mouths entry {m!r}: allowed (group > 0, y_lo, y_hi) with "
+                                 "finite y_lo < y_hi [m]")
+        if self.mouths and not math.isfinite(self.release_x):
+            raise ValueError("OpenBoundaries.mouths need a finite release_x [m]")
+        _check_range("OpenBoundaries", "return_depth", self.return_depth, 0.0, None, unit="m")
 
 
 @dataclass(frozen=True, eq=False)

@@ -58,6 +58,8 @@ def _solver_params(scene: Scene) -> _core.SolverParams:
         p.outlet = _core.Outlet(tuple(map(float, o.origin)), tuple(map(float, o.direction)), float(o.length),
                                 float(o.min_speed), bool(o.characteristic), float(o.relax_time))
     p.release_x = float(ob.release_x)
+    p.mouths = [_core.DuctMouth(int(g), float(lo), float(hi)) for g, lo, hi in ob.mouths]
+    p.return_depth = float(ob.return_depth)
     p.remove_escaped = ob.outlet is not None
     return p
 

@@ -1,5 +1,6 @@
 """The angle nozzle's inclined gas sections with wall layers aligned with their walls
-(`Scheme.aligned_inclined_walls`) instead of the global lattice's staircase."""
+(`Scheme.aligned_inclined_walls`) instead of the global lattice's staircase, and cavity gas that
+moves back behind the face retaking its duct's group (`Scheme.return_to_ducts`)."""
 
 from __future__ import annotations
 
@@ -101,18 +102,103 @@ def test_the_aligned_walls_let_no_more_gas_escape_than_the_staircase(tmp_path):
     # The smoke spacing's first 0.3 ms of the start-up. Particles that leave the domain are
     # counted as lost: at this spacing a few gas particles at the entrainment slits' edges get
     # behind the nozzle's face with either wall (0.67 % of the inflow by 0.6 ms, measured). The
-    # first version of the aligned layers, which reached the face, let duct gas behind the inner
-    # lip as well (2.2 % by 0.6 ms, from 0.10 ms on); the face's support keeps the lattice's
-    # walls since, and the loss is the staircase's to the particle.
+    # aligned layers carried to the face alone let duct gas behind the inner lip as well (2.2 %
+    # by 0.6 ms, from 0.10 ms on; 8 particles by 0.3 ms against the staircase's 2, measured);
+    # so either the face's support keeps the lattice's walls, or (quiet_aligned) the layers
+    # reach the face and cavity gas behind it retakes its duct's group. Both lose the
+    # staircase's particles.
     from sphstudy.atomizer.presets import preset
     from sphstudy.atomizer.run import AtomizerRun
 
     p = preset("smoke").replace(t_end=0.3e-3, threads=1)
     lost = {}
-    for aligned in (False, True):
-        sch = dataclasses.replace(scheme("quiet"), aligned_inclined_walls=aligned)
-        record = AtomizerRun("AG6", p, tmp_path / str(aligned), progress=False, scheme=sch).run()
+    for variant, sch in {"staircase": scheme("quiet"),
+                         "aligned": dataclasses.replace(scheme("quiet"), aligned_inclined_walls=True),
+                         "aligned_to_face": scheme("quiet_aligned")}.items():
+        record = AtomizerRun("AG6", p, tmp_path / variant, progress=False, scheme=sch).run()
         assert record["mass_balance"]["relative_residual_max"] < 1e-12
-        lost[aligned] = record["mass_balance"]["mass_lost_kg_per_m"][0]
+        lost[variant] = record["mass_balance"]["mass_lost_kg_per_m"][0]
     one_particle = gas_phase().rho0 * p.dx**2  # [kg/m]
-    assert lost[True] <= lost[False] + 0.5 * one_particle, lost
+    assert lost["aligned"] <= lost["staircase"] + 0.5 * one_particle, lost
+    assert lost["aligned_to_face"] <= lost["staircase"] + 0.5 * one_particle, lost
+
+
+# --- Cavity gas back behind the face retakes its duct's group (Scheme.return_to_ducts) ---------
+
+def _table_mouths(nozzle: str) -> dict:
+    """Each duct's span in y on the face, from the nozzle's table: the liquid duct between
+    +-D_l / 2, the gas slots from the separator's outer side to D_g / 2 (the inclined sections
+    meet the face there too)."""
+    nz = NOZZLES[nozzle]
+    r_l, r_i, r_o = nz["D_l"] / 2, nz["D_l"] / 2 + nz["e_s"], nz["D_g"] / 2
+    return {"liquid": (-r_l, r_l), "gas_top": (r_i, r_o), "gas_bottom": (-r_o, -r_i)}
+
+
+@pytest.mark.parametrize("name", ["PL6", "AL2M5"])
+def test_the_duct_mouths_are_the_ducts_spans_on_the_face(name):
+    from sphstudy.atomizer.scene import _duct_mouths
+
+    built = build_atomizer_scene(name, 2.025e-4, scheme=dataclasses.replace(scheme("quiet"), return_to_ducts=True))
+    geo, s = built.geometry, built.scene
+    mouths = {g: (lo, hi) for g, lo, hi in _duct_mouths(geo)}
+    expected = _table_mouths(geo.nozzle)
+    assert len(mouths) == 3
+    for duct in geo.ducts:
+        assert mouths[duct.group] == pytest.approx(expected[duct.name], abs=1e-12), duct.name
+    # The scene's fluid just behind the face within a span is that duct's.
+    behind = (s.kind == KIND_CODES["fluid"]) & (s.positions[:, 0] < 0) & (s.positions[:, 0] > -2.025e-4)
+    for g, (lo, hi) in mouths.items():
+        y = s.positions[:, 1]
+        assert np.all(s.group[behind & (y > lo) & (y < hi)] == g)
+        assert np.any(behind & (s.group == g))
+    assert s.open_boundaries.mouths == _duct_mouths(geo) and s.open_boundaries.return_depth == 0.5 * 2.025e-4
+    assert build_atomizer_scene(name, 2.025e-4, scheme="quiet").scene.open_boundaries.mouths == ()
+
+
+def test_cavity_fluid_behind_the_release_plane_takes_the_group_of_the_mouth_it_is_in():
+    # Five still gas particles of group 0 on a patch of fluid: deeper than return_depth behind
+    # x = 0 within the mouth (-> 2), shallower (stays 0), outside the mouth (stays 0), in front of
+    # the plane (stays 0); and a group-2 particle in front of it (released -> 0).
+    from sphstudy.config import OpenBoundaries, Phase, Scene
+    from sphstudy.simulation import Simulation
+
+    dx = 1e-4
+    xs = (np.arange(-10, 10) + 0.5) * dx
+    lattice = np.stack(np.meshgrid(xs, xs, indexing="ij"), -1).reshape(-1, 2)
+    probes = np.array([[-2.0, 2.0], [-0.3, 2.0], [-2.0, -2.0], [0.3, 2.0], [0.4, 4.0]]) * dx
+    pos = np.concatenate([lattice[cKDTree(probes).query(lattice)[0] > 0.5 * dx], probes])
+    n = len(pos)
+    group = np.zeros(n, dtype=np.int32)
+    group[-1] = 2
+    s = Scene(name="mouths", dx=dx, domain_lo=(-2e-3, -2e-3), domain_hi=(2e-3, 2e-3),
+              phases=(Phase("gas", 1.2, 340.0, 1.8e-5),), positions=pos, velocities=np.zeros((n, 2)),
+              phase=np.zeros(n, dtype=np.int32), kind=np.zeros(n, dtype=np.int32), group=group,
+              open_boundaries=OpenBoundaries(release_x=0.0, mouths=((2, 1e-4, 3e-4), (3, 5e-4, 6e-4)),
+                                             return_depth=0.5 * dx))
+    sim = Simulation(s, threads=1)
+    sim.step(1)
+    by_id = sim.group[np.argsort(sim.ids)]
+    assert list(by_id[-5:]) == [2, 0, 0, 0, 0]
+    # Away from the probes the groups are as they started: fluid of the patch behind the plane
+    # outside every mouth stays 0, and the patch inside the first mouth deeper than dx / 2 is 2.
+    y, x = pos[:-5, 1], pos[:-5, 0]
+    in_mouth = (x < -0.5 * dx) & (((y >= 1e-4) & (y <= 3e-4)) | ((y >= 5e-4) & (y <= 6e-4)))
+    expected = np.where(in_mouth, np.where(y <= 3e-4, 2, 3), 0)
+    assert np.array_equal(by_id[:-5], expected)
+
+
+def test_quiet_aligned_is_quiet_with_the_aligned_walls_carried_to_the_face():
+    a, q = scheme("quiet_aligned"), scheme("quiet")
+    assert a.aligned_inclined_walls and a.return_to_ducts
+    assert dataclasses.replace(a, name="quiet", aligned_inclined_walls=False, return_to_ducts=False) == q
+    # The layers reach the face: aligned points within one support of it, none with the plain option.
+    dx = 2.025e-4
+    support = SUPPORT_OVER_DX * dx
+    inner, outer, d, _ = upper_section_walls()
+    for sch, expect in ((a, True), (dataclasses.replace(q, aligned_inclined_walls=True), False)):
+        s = build_atomizer_scene("AG6", dx, scheme=sch).scene
+        walls = s.positions[(s.kind == KIND_CODES["wall"]) & (s.group == 2)]
+        near_face = walls[(walls[:, 0] > -support) & (walls[:, 0] < 0)]
+        on_lines = (np.abs(distance_to_line(near_face, inner, d) - 0.5 * dx) < 1e-9) | \
+                   (np.abs(distance_to_line(near_face, outer, d) - 0.5 * dx) < 1e-9)
+        assert bool(on_lines.any()) == expect

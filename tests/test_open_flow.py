@@ -116,6 +116,8 @@ def test_bad_scheme_is_refused(capsys):
         dataclasses.replace(SCHEMES["quiet"], inflow_profile_on_lattice=1)
     with pytest.raises(ValueError, match=r"Scheme.aligned_inclined_walls = 'yes': allowed True or False"):
         dataclasses.replace(SCHEMES["quiet"], aligned_inclined_walls="yes")
+    with pytest.raises(ValueError, match=r"Scheme.return_to_ducts = None: allowed True or False"):
+        dataclasses.replace(SCHEMES["quiet"], return_to_ducts=None)
     assert math.isclose(SCHEMES["quiet"].crossing_time(34e-3), 1e-4)
     capsys.readouterr()
     assert main(["run", "PG6", "--p-back-over-dynamic", "-1"]) == 2
@@ -210,7 +212,7 @@ def test_a_scheme_option_changes_the_run_fingerprint_only_when_set(tmp_path):
     before = json.loads(record.read_text())["fingerprint"]
     p = preset("study").replace(dx=2e-4)
     assert AtomizerRun("PL6", p, tmp_path, progress=False, scheme="quiet").fingerprint() == before
-    for option in ("inflow_profile_on_lattice", "aligned_inclined_walls"):
+    for option in ("inflow_profile_on_lattice", "aligned_inclined_walls", "return_to_ducts"):
         on = AtomizerRun("PL6", p, tmp_path, progress=False,
                          scheme=dataclasses.replace(SCHEMES["quiet"], **{option: True}))
         assert on.fingerprint() != before, option

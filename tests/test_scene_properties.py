@@ -84,6 +84,13 @@ INFLOW = {"group": st.one_of(st.integers(max_value=-1), st.floats(0, 5).filter(l
               lambda d: abs(math.hypot(*d) - 1) > 1e-3))}
 OUTLET = {"origin": bad_pair(), "length": bad_float(0.0, lo_open=True), "min_speed": bad_float(0.0),
           "direction": INFLOW["direction"], "characteristic": st.sampled_from(["yes", 1, None])}
+MOUTHS = {"mouths": st.one_of(
+              st.sampled_from([[(1, 0.0, 1e-3)], "mouth", None]),
+              st.tuples(st.one_of(st.integers(max_value=0), st.floats(0.1, 5).filter(lambda v: not v.is_integer()),
+                                  st.just(True)), st.just(0.0), st.just(1e-3)).map(lambda m: (m,)),
+              st.tuples(st.just(1), st.one_of(NAN, INF, st.floats(1e-3, 1.0)), st.just(1e-3)).map(lambda m: (m,)),
+              st.sampled_from([((1, 0.0),), ((1, 0.0, 1e-3, 2e-3),), ((1, "0", 1e-3),)])),
+          "return_depth": bad_float(0.0)}
 
 GOOD = {
     Phase: dict(name="water", rho0=1000.0, c=10.0, mu=1e-3),
@@ -91,8 +98,10 @@ GOOD = {
     SliceTerms: {},
     InflowSpec: dict(group=1, origin=(0.0, 0.0), direction=(1.0, 0.0), length=1e-3),
     OutletSpec: dict(origin=(0.0, 0.0), direction=(1.0, 0.0), length=1e-3),
+    OpenBoundaries: dict(release_x=0.0, mouths=((1, 0.0, 1e-3),), return_depth=1e-4),
 }
-FIELDS = {Phase: PHASE, Numerics: NUMERICS, SliceTerms: SLICE, InflowSpec: INFLOW, OutletSpec: OUTLET}
+FIELDS = {Phase: PHASE, Numerics: NUMERICS, SliceTerms: SLICE, InflowSpec: INFLOW, OutletSpec: OUTLET,
+          OpenBoundaries: MOUTHS}
 
 
 def _field_cases():

@@ -85,6 +85,21 @@ void bind_solver(py::module_& m) {
       .def_readwrite("capillary", &TimeStepFactors::capillary)
       .def_readwrite("dt_max", &TimeStepFactors::dt_max);
 
+  py::class_<boundary::DuctMouth>(m, "DuctMouth")
+      .def(py::init([](std::int32_t group, double y_lo, double y_hi) {
+             if (group <= 0) throw std::invalid_argument("DuctMouth.group = " + std::to_string(group) + ": allowed > 0");
+             if (!(y_lo < y_hi)) throw std::invalid_argument("DuctMouth: y_lo must be below y_hi");
+             boundary::DuctMouth d;
+             d.group = group;
+             d.y_lo = y_lo;
+             d.y_hi = y_hi;
+             return d;
+           }),
+           py::arg("group"), py::arg("y_lo"), py::arg("y_hi"))
+      .def_readonly("group", &boundary::DuctMouth::group)
+      .def_readonly("y_lo", &boundary::DuctMouth::y_lo)
+      .def_readonly("y_hi", &boundary::DuctMouth::y_hi);
+
   py::class_<boundary::InflowBuffer>(m, "InflowBuffer")
       .def(py::init([](std::int32_t group, std::array<double, 2> origin, std::array<double, 2> direction, double length) {
              boundary::InflowBuffer b;
@@ -159,6 +174,13 @@ void bind_solver(py::module_& m) {
                     [](SolverParams& p, boundary::Outlet o) { p.open_boundaries.outlet = o; })
       .def_property("release_x", [](const SolverParams& p) { return p.open_boundaries.release_x; },
                     [](SolverParams& p, double x) { p.open_boundaries.release_x = x; })
+      .def_property("mouths", [](const SolverParams& p) { return p.open_boundaries.mouths; },
+                    [](SolverParams& p, std::vector<boundary::DuctMouth> v) { p.open_boundaries.mouths = std::move(v); })
+      .def_property("return_depth", [](const SolverParams& p) { return p.open_boundaries.return_depth; },
+                    [](SolverParams& p, double d) {
+                      if (!(d >= 0)) throw std::invalid_argument("return_depth must be >= 0 m");
+                      p.open_boundaries.return_depth = d;
+                    })
       .def_property("remove_escaped", [](const SolverParams& p) { return p.open_boundaries.remove_escaped; },
                     [](SolverParams& p, bool v) { p.open_boundaries.remove_escaped = v; });
 

@@ -81,6 +81,15 @@ bool update_open_boundaries(Particles& ps, const OpenBoundaryParams& ob, const s
       } else if (ps.group[i] > 0 && ps.pos[2 * i] > ob.release_x) {
         ps.group[i] = 0;
         changed = true;
+      } else if (ps.group[i] == 0 && ps.pos[2 * i] < ob.release_x - ob.return_depth) {
+        const Real y = ps.pos[2 * i + 1];
+        for (const DuctMouth& m : ob.mouths) {
+          if (y >= m.y_lo && y <= m.y_hi) {
+            ps.group[i] = m.group;
+            changed = true;
+            break;
+          }
+        }
       }
     } else if (k == outflow && out.characteristic && along(ps, i, out.origin, out.direction) < 0) {
       // Back across the outlet plane (the outlet is bidirectional): fluid again.

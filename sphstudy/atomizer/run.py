@@ -59,7 +59,8 @@ class CheckpointError(Exception):
 #: and counted once set.
 OPTIONS_ADDED_OFF = {"riemann_dissipation": 0.0, "riemann_switch": True}
 #: The same for the scheme's options.
-SCHEME_OPTIONS_ADDED_OFF = {"inflow_profile_on_lattice": False, "aligned_inclined_walls": False}
+SCHEME_OPTIONS_ADDED_OFF = {"inflow_profile_on_lattice": False, "aligned_inclined_walls": False,
+                            "return_to_ducts": False}
 
 
 def _atomic_write(path: Path, write) -> None:

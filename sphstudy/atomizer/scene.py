@@ -97,7 +97,7 @@ def _aligned_wall_layers(section: Duct, x_from: float, dx: float, support: float
 
 
 def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
-                    aligned_inclined_walls: bool = False) -> dict:
+                    aligned_inclined_walls: bool = False, aligned_to_face: bool = False) -> dict:
     """A duct on the global lattice: fluid, the inflow buffer upstream of x = x_stop - length
     (its inlet section runs along x), and the wall layers (points outside the duct within one
     support of its particles). With ``aligned_inclined_walls`` an inclined exit section's wall
@@ -134,7 +134,8 @@ def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
         # one; docs/open_flows.md). Its strips behind the two walls, from the bend to one support
         # before the face, take aligned layers instead. Carried to the face, they let duct gas
         # behind the inner lip at the start (measured at 0.4 and 0.2025 mm), so the face's
-        # support keeps the lattice's walls. A lattice point of a strip is replaced where an
+        # support keeps the lattice's walls, unless cavity gas retakes its duct's group behind the
+        # face (``aligned_to_face``, Scheme.return_to_ducts). A lattice point of a strip is replaced where an
         # aligned point lies within 0.75 dx (every point of the strip's inside has one within
         # dx / sqrt 2), the others stay; an aligned point nearer than dx / 2 to a kept point is
         # left out.
@@ -143,7 +144,8 @@ def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
         strip = near & (pts[:, 0] >= duct.x_stop) & (((n_e < 0) & (n_e >= -support)) |
                                                      ((n_e > e.width) & (n_e <= e.width + support)))
         aligned = _aligned_wall_layers(e, duct.x_stop, dx, support)
-        aligned = aligned[aligned[:, 0] < -support]
+        if not aligned_to_face:
+            aligned = aligned[aligned[:, 0] < -support]
         covered = cKDTree(aligned).query(pts[strip], k=1, distance_upper_bound=0.75 * dx)[0] < 0.75 * dx
         kind[np.flatnonzero(strip)[covered]] = -1
         kept = pts[kind >= 0]
@@ -155,6 +157,19 @@ def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
         band = np.concatenate([band, np.zeros(len(aligned), dtype=bool)])
     keep = kind >= 0
     return {"pos": pts[keep], "kind": kind[keep], "inside": band[keep], "edge_x": x0 + buffer_len}
+
+
+def _duct_mouths(geo: NozzleGeometry) -> tuple:
+    """(group, y_lo, y_hi) [m] of each duct's band on the face x = 0 (the slits are left out:
+    they have no walls of their own, and the cavity's walls hold their edges)."""
+    mouths = []
+    for duct in geo.ducts:
+        sec = duct.exit_section if duct.exit_section is not None else duct
+        d, e = np.asarray(sec.direction), sec.normal
+        # The origin lies on the face, so the wall line n meets x = 0 at s = -n e_x / d_x.
+        ys = [sec.origin[1] + (-n * e[0] / d[0]) * d[1] + n * e[1] for n in (0.0, sec.width)]
+        mouths.append((int(duct.group), float(min(ys)), float(max(ys))))
+    return tuple(mouths)
 
 
 def duct_velocity(duct: Duct, points: np.ndarray, centre: float) -> np.ndarray:
@@ -208,7 +223,8 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
 
     inflows, duct_of_group, centre = [], {}, {}
     for duct in geo.ducts:
-        d = _duct_particles(duct, dx, support, buffer_len, sch.aligned_inclined_walls)
+        d = _duct_particles(duct, dx, support, buffer_len, sch.aligned_inclined_walls,
+                            aligned_to_face=sch.return_to_ducts)
         fluid = d["kind"] == KIND_CODES["fluid"]
         inlet = fluid & (d["pos"][:, 0] < duct.x_stop)
         if sch.inflow_profile_on_lattice and duct.profile == "power7":
@@ -306,5 +322,7 @@ def build_atomizer_scene(name: str, dx: float, numerics: Numerics | None = None,
         kind=np.concatenate(kind).astype(np.int32), wall_velocity=np.concatenate(wall_vel),
         p_back=p_back, numerics=numerics, slice_terms=slice_terms,
         group=np.concatenate(group).astype(np.int32),
-        open_boundaries=OpenBoundaries(tuple(inflows), outlet, release_x=0.0))
+        open_boundaries=OpenBoundaries(tuple(inflows), outlet, release_x=0.0,
+                                       mouths=_duct_mouths(geo) if sch.return_to_ducts else (),
+                                       return_depth=0.5 * dx))
     return AtomizerScene(c, scene, geo, 1 if liq is not None else -1, duct_of_group, centre, scheme=sch)

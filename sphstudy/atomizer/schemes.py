@@ -10,8 +10,10 @@ trapped in the cavity), Monaghan's artificial viscosity in the gas, a background
 five times the paper-scheme's and the low-dissipation Riemann pair pressure between particles of
 one phase. ``quiet_shifting`` is ``quiet`` with particle shifting (A = 2) in the open gas away
 from the duct exits, the outlet and the liquid interface; ``quiet_no_riemann`` is ``quiet``
-without the Riemann dissipation (the default until issue 12's dissipation was measured).
-``sphstudy run --scheme NAME``.
+without the Riemann dissipation (the default until issue 12's dissipation was measured);
+``quiet_aligned`` is ``quiet`` with the angle nozzle's inclined walls on layers parallel to them
+and cavity gas that moves back behind the face retaking its duct's group (the parallel nozzle's
+particles are the same; only the return acts there). ``sphstudy run --scheme NAME``.
 """
 
 from __future__ import annotations
@@ -58,13 +60,18 @@ class Scheme:
     # LDA line either way; the duct forgets its inflow's shape within 10 mm; README, duct widths).
     inflow_profile_on_lattice: bool = False
     # The wall layers of the angle nozzle's inclined gas sections on lines parallel to their walls
-    # from the bend to one support before the face, instead of the global lattice's staircase
-    # (scene._aligned_wall_layers). Off in every scheme: measured on AG6 (docs/open_flows.md,
-    # "The angle nozzle's inclined walls") it halves the inclined section's agitation, but its
-    # seam with the lattice's walls kept at the face turns the jets at 0.3 mm and leaves half the
-    # co-flow's gain at 0.2025 mm (4.40 -> 3.94 % of U_g); layers carried to the face gain more
-    # (3.34 %) but let gas behind the inner lip at the start.
+    # from the bend, instead of the global lattice's staircase (scene._aligned_wall_layers): to
+    # one support before the face alone, to the face with return_to_ducts. Measured on AG6
+    # (docs/open_flows.md, "The angle nozzle's inclined walls") it halves the inclined section's
+    # agitation; alone, its seam with the lattice's walls kept at the face turns the jets at
+    # 0.3 mm and leaves half the co-flow's gain at 0.2025 mm (4.40 -> 3.94 % of U_g over 1-3 ms).
     aligned_inclined_walls: bool = False
+    # Cavity gas (group 0) that moves back behind the nozzle's face into a duct's mouth takes
+    # the duct's group, and so its walls (OpenBoundaries.mouths); the aligned layers then reach
+    # the face. Without it layers carried to the face let gas the start-up draws into a slot pass
+    # behind the inner lip (0.40 % of AG6's inflow over 3 ms at 0.2025 mm); with it 0.027 %, the
+    # staircase's 0.046 %, and the co-flow 3.41 % (``quiet_aligned``).
+    return_to_ducts: bool = False
 
     def __post_init__(self) -> None:
         if self.outlet not in OUTLETS:
@@ -77,7 +84,7 @@ class Scheme:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 100):
                 raise ValueError(f"Scheme.{name} = {v!r} is out of range: allowed [0, 100]")
-        for name in ("inflow_profile_on_lattice", "aligned_inclined_walls"):
+        for name in ("inflow_profile_on_lattice", "aligned_inclined_walls", "return_to_ducts"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"Scheme.{name} = {getattr(self, name)!r}: allowed True or False")
         if self.outlet == "characteristic" and not self.outlet_relax_crossings > 0:
@@ -113,6 +120,11 @@ ATOMIZER_NUMERICS = Numerics(interface_pressure="sum")
 # term (without it: 17 % low at 5 particles across), and a sound wave as long as the cavity
 # loses 0.02-0.08 % more of its amplitude per period (`sound_wave`). ``quiet_no_riemann`` is the
 # former default, which the first study run (PL6, 0.15 mm, 20 ms) used.
+# ``quiet_aligned``: the angle nozzle's inclined walls aligned to the face, with cavity gas
+# behind the face retaking its duct's group. On AG6 over 1-3 ms it takes the co-flow RMS from
+# 4.40 to 3.41 % of U_g at 0.2025 mm (6.38 to 4.19 % at 0.3 mm) and the jets from 22-23 to
+# 29-30 degrees towards the axis, the nozzle's 30; not the default until an angle case has
+# run the study's 20 ms with it (the 13-case study runs on ``quiet``).
 RIEMANN_SLOPE = 3.0
 _QUIET = dict(outlet="characteristic", ramp_crossings=4.0, gas_artificial_viscosity=0.01, p_back_over_dynamic=5.0)
 _QUIET_NUMERICS = dataclasses.replace(ATOMIZER_NUMERICS, riemann_dissipation=RIEMANN_SLOPE)
@@ -121,6 +133,7 @@ SCHEMES = {s.name: s for s in (
     Scheme("quiet", _QUIET_NUMERICS, **_QUIET),
     Scheme("quiet_shifting", dataclasses.replace(_QUIET_NUMERICS, shifting=2.0), **_QUIET),
     Scheme("quiet_no_riemann", ATOMIZER_NUMERICS, **_QUIET),
+    Scheme("quiet_aligned", _QUIET_NUMERICS, **_QUIET, aligned_inclined_walls=True, return_to_ducts=True),
 )}
 DEFAULT_SCHEME = "quiet"
 

@@ -60,11 +60,24 @@ struct OutletUpdate {
   std::vector<Real> fluid_speed;   // per particle, written by update_walls_adami2012
 };
 
+// A duct's span on the release plane: open-cavity fluid that moves back behind the plane within
+// it takes the duct's group again (OpenBoundaryParams::mouths).
+struct DuctMouth {
+  std::int32_t group = 0;
+  Real y_lo = 0, y_hi = 0;  // [m]
+};
+
 struct OpenBoundaryParams {
   std::vector<InflowBuffer> inflows;
   Outlet outlet;
   // Fluid of a duct (group > 0) joins the open cavity (group 0) once x > release_x [m].
   Real release_x = std::numeric_limits<Real>::infinity();
+  // Fluid of the open cavity (group 0) deeper than return_depth [m] behind the release plane,
+  // within a mouth's span, takes that duct's group, and so sees the duct's walls again: the
+  // cavity's own walls reach only one support behind the plane, and gas the start-up draws
+  // further into a duct would otherwise see no wall there. Empty: group 0 stays group 0.
+  std::vector<DuctMouth> mouths;
+  Real return_depth = 0;
   // With open boundaries a fluid particle that leaves the domain (one that broke through a
   // wall) is removed and its mass counted as lost, instead of stopping the run.
   bool remove_escaped = false;
