@@ -132,13 +132,13 @@ def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
         # flow past it is agitated (AG6 at 0.3 mm over 1-3 ms: the particles' velocity about
         # their neighbours' mean 0.08 U_g in the straight section, 0.37-0.45 U_g in the inclined
         # one; docs/open_flows.md). Its strips behind the two walls, from the bend to one support
-        # before the face, take aligned layers instead. Carried to the face, they let duct gas
+        # before the face, take aligned layers instead. Carried to the face, they let cavity gas
         # behind the inner lip at the start (measured at 0.4 and 0.2025 mm), so the face's
-        # support keeps the lattice's walls, unless cavity gas retakes its duct's group behind the
-        # face (``aligned_to_face``, Scheme.return_to_ducts). A lattice point of a strip is replaced where an
-        # aligned point lies within 0.75 dx (every point of the strip's inside has one within
-        # dx / sqrt 2), the others stay; an aligned point nearer than dx / 2 to a kept point is
-        # left out.
+        # support keeps the lattice's walls, unless that gas retakes its duct's group behind the
+        # face (``aligned_to_face``, with Scheme.return_to_ducts). A lattice point of a strip is
+        # replaced where an aligned point lies within 0.75 dx (every point of the strip's inside
+        # has one within dx / sqrt 2), the others stay; an aligned point nearer than dx / 2 to a
+        # kept point is left out.
         e = duct.exit_section
         _, n_e = e.local(pts)
         strip = near & (pts[:, 0] >= duct.x_stop) & (((n_e < 0) & (n_e >= -support)) |
