@@ -6,7 +6,8 @@ VARIANT is `default` (the case as `sphstudy validate open_channel` runs it), `p_
 `p_back1` (no background pressure, one dynamic pressure rho U_b^2 instead of a quarter),
 `no_shifting`, `tvf1` (the transport velocity, F = 1, instead of shifting), `tvf1_p_back0` (the
 same with no background pressure in the momentum, as Adami et al. 2013), `morris` (Morris et
-al.'s viscous operator with the case's shifting) or `mach0.3` (only the first pulse, with the
+al.'s viscous operator with the case's shifting), `riemann` (the atomizer's `quiet` numerics:
+the Riemann pair-pressure dissipation, no shifting), `riemann_shifting` (both) or `mach0.3` (only the first pulse, with the
 inlet at Mach 0.3, where the mass-flux inlet and the impulsive piston differ by 24 %). SAMPLES
 (default 200) is the number of snapshots over the second half: another number is another
 realisation of the same run (its stops split other steps), which is how the spread of the
@@ -16,6 +17,7 @@ pressure gradient from one realisation to the next was measured. One thread.
 import json
 import sys
 
+from sphstudy.atomizer.schemes import RIEMANN_SLOPE
 from sphstudy.cases import open_channel
 from sphstudy.config import Numerics
 from sphstudy.simulation import Simulation
@@ -28,6 +30,8 @@ VARIANTS = {
     "tvf1": {"numerics": Numerics(transport_velocity=1.0)},
     "tvf1_p_back0": {"numerics": Numerics(transport_velocity=1.0), "p_back_over_dynamic": 0.0},
     "morris": {"numerics": Numerics(shifting=2.0, viscosity="morris1997")},
+    "riemann": {"numerics": Numerics(riemann_dissipation=RIEMANN_SLOPE)},
+    "riemann_shifting": {"numerics": Numerics(shifting=2.0, riemann_dissipation=RIEMANN_SLOPE)},
 }
 
 
