@@ -8,6 +8,7 @@ central u RMS peak, for AG6 too large a central v RMS peak). Every number here i
 case's `summary.json` (the campaign's own analysis, profiles after the start-up):
 
     python -P results/study/fig6_summary.py [CASE ...] > results/study/fig6_summary.md
+    python -P results/study/fig6_summary.py AG6 results/study/variants/AG6_quiet_aligned_dx0.2025mm
 
 Velocities over U_g where a ratio helps; y in mm; one row per quantity, one column per case.
 """
@@ -66,7 +67,8 @@ def row(summary: dict) -> dict:
 def main(cases: list[str]) -> str:
     rows = {}
     for case in cases:
-        path = STUDY / case / "summary.json"
+        # A name with a slash is a run's folder (a variant, results/study/variants/RUN).
+        path = (Path(case) if "/" in case else STUDY / case) / "summary.json"
         if not path.exists():
             raise SystemExit(f"fig6_summary.py: {path} is missing; run and analyse {case} first "
                              f"(bash results/study/run_lanes.sh {case}; bash results/study/analyse_case.sh {case})")

@@ -79,10 +79,16 @@ def main() -> int:
         summary["riemann_dissipation"] = riemann
         # The paper's way (one FFT over the record, resolution 1 / record): beside the campaign's
         # Welch estimate of 4 segments, whose resolution is 4 times coarser.
-        with xr.open_dataset(probes) as dataset:
-            start_up = summary["start_up_s"] or 0.0
-            samples = int((dataset["time"].values > dataset["time"].values[0] + start_up).sum())
-            one = analyze(dataset.load(), liquid_diameter_m=2e-3, nperseg=samples)
+        if summary["liquid"] is None:
+            # A gas-only case has no jet to take a spectrum of: its line is the gas's quality.
+            one = dict.fromkeys(("f_peak_hz", "f_resolution_hz", "phase_rad", "symmetry", "mode",
+                                 "wave_speed_m_s", "wavelength_m"))
+            one["peak_resolved"] = False
+        else:
+            with xr.open_dataset(probes) as dataset:
+                start_up = summary["start_up_s"] or 0.0
+                samples = int((dataset["time"].values > dataset["time"].values[0] + start_up).sum())
+                one = analyze(dataset.load(), liquid_diameter_m=2e-3, nperseg=samples)
         # The gas's quality over the whole record after 1 ms (sphstudy gas-quality, issue 12's measures).
         summary["gas_quality"] = gas_quality(folder, case, t_from=1e-3)
         summary["one_segment"] = {k: one[k] for k in ("f_peak_hz", "f_resolution_hz", "phase_rad", "symmetry", "mode",
