@@ -41,23 +41,27 @@ def distance_to_line(points: np.ndarray, through: np.ndarray, direction: np.ndar
     return np.abs(rel[:, 0] * direction[1] - rel[:, 1] * direction[0])
 
 
-def section_stretch(s, dx: float, kinds: tuple[str, ...]) -> np.ndarray:
+def section_stretch(s, dx: float, kinds: tuple[str, ...], face_margin: float = 0.0) -> np.ndarray:
     """Particles of the upper gas duct (group 2) of the given kinds, between the bend and the face,
-    more than one support from each (where the section's walls alone are in their support)."""
+    more than one support from each (where the section's walls alone are in their support), and
+    face_margin [m] more from the face."""
     _, _, _, x_bend = upper_section_walls()
     support = SUPPORT_OVER_DX * dx
     x = s.positions[:, 0]
-    return (s.group == 2) & np.isin(s.kind, [KIND_CODES[k] for k in kinds]) & (x > x_bend + support) & (x < -support)
+    return ((s.group == 2) & np.isin(s.kind, [KIND_CODES[k] for k in kinds]) & (x > x_bend + support)
+            & (x < -support - face_margin))
 
 
 @pytest.mark.parametrize("dx", [3e-4, 2.025e-4])
 def test_the_wall_layers_lie_on_lines_parallel_to_the_inclined_walls(dx):
     inner, outer, d, x_bend = upper_section_walls()
     support = SUPPORT_OVER_DX * dx
-    per_layer = int((-x_bend - 2 * support) / (dx * d[0]))  # points dx apart along a line, in the stretch
+    per_layer = int((-x_bend - 2 * support - dx) / (dx * d[0]))  # points dx apart along a line, in the stretch
     for aligned in (True, False):
         s = scene("AG6", dx, aligned)
-        walls = s.positions[section_stretch(s, dx, ("wall",))]
+        # Where the layers stop, one support before the face, the point that fills the gap
+        # they leave with the lattice (scene._wall_hole_centres) is off the lines by design.
+        walls = s.positions[section_stretch(s, dx, ("wall",), face_margin=dx)]
         dist = np.minimum(distance_to_line(walls, inner, d), distance_to_line(walls, outer, d))
         beside = dist < support
         off = np.abs((dist[beside] / dx) % 1.0 - 0.5)  # 0 on a line half a spacing (or 1.5, 2.5) behind the wall
@@ -73,10 +77,11 @@ def test_the_aligned_layers_leave_no_hole_and_no_double_layer_beside_the_walls(d
     # The Shepard sum sum_b V_b W_ab of a fluid particle over its duct's fluid and walls is 1 on
     # a full lattice (the staircase case, to the quintic's 1e-4). Beside aligned layers the
     # fluid's lattice rows meet them at a seam whose gap varies between dx / 2 and 3 dx / 2,
-    # which moves the sum by up to 9 % down and 15 % up (measured 0.906-1.149 at the three dx);
+    # which moves the sum by up to 9 % down and 17 % up (measured 0.914-1.169 at the three dx, the
+    # top beside a point that fills the hole where the layers end one support before the face);
     # a missing layer would take about a third of the support (sum near 0.7), a doubled one add it.
     support = SUPPORT_OVER_DX * dx
-    for aligned, (lo, hi) in ((False, (0.9995, 1.0005)), (True, (0.90, 1.16))):
+    for aligned, (lo, hi) in ((False, (0.9995, 1.0005)), (True, (0.90, 1.18))):
         s = scene("AG6", dx, aligned)
         mine = (s.group == 2) & np.isin(s.kind, [KIND_CODES["fluid"], KIND_CODES["wall"]])
         tree = cKDTree(s.positions[mine])
@@ -85,6 +90,58 @@ def test_the_aligned_layers_leave_no_hole_and_no_double_layer_beside_the_walls(d
                                              np.linalg.norm(s.positions[mine][nb] - p, axis=1), False).sum() * dx**2
                          for p, nb in zip(fluid, tree.query_ball_point(fluid, support))])
         assert lo < sums.min() and sums.max() < hi, (aligned, sums.min(), sums.max())
+
+
+def largest_gap_beside_the_upper_slot(s, dx: float) -> tuple[float, np.ndarray]:
+    """The largest distance from a point of the upper slot's wall body, within 2 dx of its fluid
+    and from one support before the bend to the face, to the nearest particle its gas sees (its
+    own fluid and walls, and the cavity's fluid), on a grid of dx / 10: a square lattice's is
+    dx / sqrt 2 (less by up to the grid's half diagonal)."""
+    inner, outer, d, x_bend = upper_section_walls()
+    support = SUPPORT_OVER_DX * dx
+    seen = ((s.group == 2) & (s.kind != KIND_CODES["outflow"])) | ((s.group == 0) & (s.kind == KIND_CODES["fluid"]))
+    fluid = s.positions[(s.group == 2) & (s.kind == KIND_CODES["fluid"])]
+    step = dx / 10
+    gx = np.arange(x_bend - support, -0.5 * dx, step)
+    gy = np.arange(1.0e-3, 6.0e-3, step)
+    grid = np.column_stack([np.repeat(gx, len(gy)), np.tile(gy, len(gx))])
+    to_fluid = cKDTree(fluid).query(grid, k=1)[0]
+    # The wall body: beyond the inner or the outer wall line (the straight section's walls are
+    # the inclined ones' heights at the bend). Inside the duct the fluid's rows meet the aligned
+    # layers at a seam with gaps up to 3 dx / 2, which the fluid fills as it moves.
+    side = lambda q: d[0] * (grid[:, 1] - q[1]) - d[1] * (grid[:, 0] - q[0])  # noqa: E731  > 0: above the line
+    y_in, y_out = (q[1] + (x_bend - q[0]) * d[1] / d[0] for q in (inner, outer))
+    body = np.where(grid[:, 0] < x_bend, (grid[:, 1] < y_in) | (grid[:, 1] > y_out), (side(inner) < 0) | (side(outer) > 0))
+    grid = grid[body & (to_fluid > 0.5 * dx) & (to_fluid <= 2.0 * dx)]
+    gap, _ = cKDTree(s.positions[seen]).query(grid, k=1)
+    i = int(np.argmax(gap))
+    return gap[i] / dx, grid[i]
+
+
+@pytest.mark.parametrize("dx", [4e-4, 3e-4, 2.025e-4, 1.5e-4])
+def test_the_aligned_layers_meet_the_lattice_without_a_hole(dx, monkeypatch):
+    # Where the aligned layers meet the lattice's walls (at the bend, and one support before the
+    # face or at the face) the two leave gaps: 0.73-0.81 dx in radius at these four spacings
+    # against the lattice's 0.71 (measured below). Through the bend's, the start-up's pressure
+    # waves pushed a top-row gas particle into the nozzle's body at 0.48 ms (AG6 at 0.2025 mm
+    # with quiet_aligned, stop 42). The scene fills such holes (scene._wall_hole_centres, which
+    # finds them by Delaunay circumcircles; here a grid measures them), so the largest gap is the
+    # lattice's own, dx / sqrt 2 less the grid's error of at most 0.07 dx. The staircase is the
+    # control for that value; the aligned scenes without the filling, the control that the
+    # measure sees the holes.
+    import sphstudy.atomizer.scene as scene_module
+
+    variants = {"staircase": scheme("quiet"),
+                "aligned": dataclasses.replace(scheme("quiet"), aligned_inclined_walls=True),
+                "aligned to the face": scheme("quiet_aligned")}
+    for name, sch in variants.items():
+        gap, where = largest_gap_beside_the_upper_slot(build_atomizer_scene("AG6", dx, scheme=sch).scene, dx)
+        assert 0.6 < gap <= 0.72, (name, gap, where)
+    monkeypatch.setattr(scene_module, "_wall_hole_centres", lambda *a, **k: np.zeros((0, 2)))
+    for name in ("aligned", "aligned to the face"):
+        gap, where = largest_gap_beside_the_upper_slot(build_atomizer_scene("AG6", dx, scheme=variants[name]).scene, dx)
+        print(f"dx = {dx * 1e3:.4g} mm, {name}, without the filling: a gap of {gap:.3f} dx at {where * 1e3} mm")
+        assert gap > 0.725, (name, gap, where)
 
 
 def test_the_aligned_scene_is_mirror_symmetric():

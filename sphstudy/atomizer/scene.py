@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import cKDTree
+from scipy.spatial import Delaunay, cKDTree
 
 from ..cases.fluids import gas_phase, liquid_phase
 from ..cases.table import FLUIDS, NOZZLES, Case, case as table_case
@@ -96,6 +96,49 @@ def _aligned_wall_layers(section: Duct, x_from: float, dx: float, support: float
     return pts[(pts[:, 0] >= x_from) & (pts[:, 0] < 0.0)]
 
 
+def _wall_hole_centres(walls: np.ndarray, members: np.ndarray, duct: Duct, x_from: float, dx: float,
+                       support: float) -> np.ndarray:
+    """Points to add to a duct's wall where its particles leave a hole: where aligned layers meet
+    the lattice's walls (at the bend, the wall body's reflex corner, the start-up's pressure
+    waves carried a top-row gas particle through a gap of 0.78 dx radius between the lattice's
+    last column and the aligned layers' first: AG6 at 0.2025 mm, 0.48 ms). A square lattice's
+    largest empty circle has radius dx / sqrt 2 = 0.707 dx; a point goes at the centre of every
+    empty circle (of wall and fluid: the circumcircles of their Delaunay triangles) wider than
+    0.72 dx, largest first, centred within 2 dx of the fluid (the band a fluid particle must cross;
+    one support out, where the layers end, the wall body's edge is ragged by construction), from
+    one support before x_from to the face."""
+    depth = min(2.0 * dx, support - dx)
+    fixed = np.concatenate([walls, members])
+    fixed = fixed[(fixed[:, 0] >= x_from - 2 * support) & (fixed[:, 0] < support)]
+    fluid_tree = cKDTree(members)
+    added = np.zeros((0, 2))
+    while True:
+        pts = np.concatenate([fixed, added])
+        tri = Delaunay(pts)
+        a, b, c = (pts[tri.simplices[:, k]] for k in range(3))
+        # Circumcentre of each triangle (a, b, c), relative to a.
+        ba, ca = b - a, c - a
+        den = 2.0 * (ba[:, 0] * ca[:, 1] - ba[:, 1] * ca[:, 0])
+        ok = np.abs(den) > 1e-12 * dx * dx
+        b2, c2 = (ba**2).sum(axis=1), (ca**2).sum(axis=1)
+        ux = np.where(ok, (ca[:, 1] * b2 - ba[:, 1] * c2) / np.where(ok, den, 1.0), 0.0)
+        uy = np.where(ok, (ba[:, 0] * c2 - ca[:, 0] * b2) / np.where(ok, den, 1.0), 0.0)
+        radius = np.hypot(ux, uy)
+        centre = a + np.column_stack([ux, uy])
+        wide = ok & (radius > 0.72 * dx) & (centre[:, 0] >= x_from - support) & (centre[:, 0] < 0.0)
+        if wide.any():
+            idx = np.flatnonzero(wide)
+            to_fluid = fluid_tree.query(centre[idx], k=1)[0]
+            inside = duct.contains(centre[idx], eps=1e-9 * dx)
+            idx = idx[(to_fluid >= 0.5 * dx) & (to_fluid <= depth) & ~inside]
+        else:
+            idx = np.zeros(0, dtype=int)
+        if len(idx) == 0:
+            return added
+        best = idx[np.argmax(radius[idx])]
+        added = np.concatenate([added, centre[best][None, :]])
+
+
 def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
                     aligned_inclined_walls: bool = False, aligned_to_face: bool = False) -> dict:
     """A duct on the global lattice: fluid, the inflow buffer upstream of x = x_stop - length
@@ -152,9 +195,12 @@ def _duct_particles(duct: Duct, dx: float, support: float, buffer_len: float,
         clear = cKDTree(kept).query(aligned, k=1, distance_upper_bound=0.5 * dx)[0] >= 0.5 * dx
         near_fluid = cKDTree(members).query(aligned, k=1, distance_upper_bound=support)[0] < support
         aligned = aligned[clear & near_fluid & ~duct.contains(aligned, eps=-1e-9 * dx)]
-        pts = np.concatenate([pts, aligned])
-        kind = np.concatenate([kind, np.full(len(aligned), KIND_CODES["wall"])])
-        band = np.concatenate([band, np.zeros(len(aligned), dtype=bool)])
+        holes = _wall_hole_centres(np.concatenate([pts[kind == KIND_CODES["wall"]], aligned]), members, duct,
+                                   duct.x_stop, dx, support)
+        extra = np.concatenate([aligned, holes])
+        pts = np.concatenate([pts, extra])
+        kind = np.concatenate([kind, np.full(len(extra), KIND_CODES["wall"])])
+        band = np.concatenate([band, np.zeros(len(extra), dtype=bool)])
     keep = kind >= 0
     return {"pos": pts[keep], "kind": kind[keep], "inside": band[keep], "edge_x": x0 + buffer_len}
 

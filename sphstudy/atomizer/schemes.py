@@ -65,6 +65,8 @@ class Scheme:
     # (docs/open_flows.md, "The angle nozzle's inclined walls") it halves the inclined section's
     # agitation; alone, its seam with the lattice's walls kept at the face turns the jets at
     # 0.3 mm and leaves half the co-flow's gain at 0.2025 mm (4.40 -> 3.94 % of U_g over 1-3 ms).
+    # Where the layers meet the lattice's walls the scene fills the gaps they leave with a wall
+    # point each (scene._wall_hole_centres): the bend's let a gas particle into the nozzle's body.
     aligned_inclined_walls: bool = False
     # Cavity gas (group 0) that moves back behind the nozzle's face into a duct's mouth takes
     # the duct's group, and so its walls (OpenBoundaries.mouths); the aligned layers then reach
