@@ -100,7 +100,7 @@ def _wall_hole_centres(walls: np.ndarray, members: np.ndarray, duct: Duct, x_fro
                        support: float) -> np.ndarray:
     """Points to add to a duct's wall where its particles leave a hole: where aligned layers meet
     the lattice's walls (at the bend, the wall body's reflex corner, the start-up's pressure
-    waves carried a top-row gas particle through a gap of 0.78 dx radius between the lattice's
+    waves carried a top-row gas particle through a gap of 0.82 dx radius between the lattice's
     last column and the aligned layers' first: AG6 at 0.2025 mm, 0.48 ms). A square lattice's
     largest empty circle has radius dx / sqrt 2 = 0.707 dx; a point goes at the centre of every
     empty circle (of wall and fluid: the circumcircles of their Delaunay triangles) wider than
