@@ -46,6 +46,9 @@ def track(particle: int = 549, t_end: float = 0.5e-3) -> np.ndarray:
     from sphstudy.atomizer.run import AtomizerRun
     from sphstudy.simulation import Simulation
 
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from run_sequence import advance_like_the_run
+
     scene_module._wall_hole_centres = unfilled
     try:
         r = AtomizerRun(CASE, preset("study").replace(threads=1), "/tmp/bend_gap_track", progress=False,
@@ -53,16 +56,10 @@ def track(particle: int = 549, t_end: float = 0.5e-3) -> np.ndarray:
     finally:
         scene_module._wall_hole_centres = fill
     sim = Simulation(r.built.scene, threads=1)
-    rate, rows, k = r.preset.sample_rate, [], 0
-    while sim.time < t_end - 1e-12:
-        k += 1
-        t_prev = (k - 1) / rate
-        subs = r.ramp_substeps if t_prev < r.ramp_time else r.substeps
-        for j in range(1, subs + 1):
-            r.set_inflow(sim, sim.time)
-            sim.advance_to(t_prev + j / (rate * subs))
-            i = np.flatnonzero(sim.ids == particle)[0]
-            rows.append((sim.time, *sim.positions[i]))
+    rows = []
+    for _ in advance_like_the_run(r, sim, t_end):
+        i = np.flatnonzero(sim.ids == particle)[0]
+        rows.append((sim.time, *sim.positions[i]))
     return np.array(rows)
 
 

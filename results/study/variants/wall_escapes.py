@@ -12,6 +12,7 @@ e.g. ``AG6 3e-3 quiet_aligned study`` (about 25 min at 0.2025 mm on a shared cor
 particle is printed once, when first seen; the last line counts them.
 """
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from sphstudy.atomizer.presets import preset
 from sphstudy.atomizer.run import AtomizerRun
 from sphstudy.config import KIND_CODES
 from sphstudy.simulation import Simulation
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run_sequence import advance_like_the_run  # noqa: E402
 
 case, t_end = sys.argv[1], float(sys.argv[2])
 scheme = sys.argv[3] if len(sys.argv) > 3 else "quiet_aligned"
@@ -28,15 +32,10 @@ sim = Simulation(r.built.scene, threads=1)
 dx = r.built.dx
 support = r.built.scene.numerics.support_over_dx * dx
 duct_of = {int(d.group): d for d in r.built.geometry.ducts}
-rate = r.preset.sample_rate
-seen, k = set(), 0
-while sim.time < t_end - 1e-12:
-    k += 1
-    t_prev = (k - 1) / rate
-    subs = r.ramp_substeps if t_prev < r.ramp_time else r.substeps
-    for j in range(1, subs + 1):
-        r.set_inflow(sim, sim.time)
-        sim.advance_to(t_prev + j / (rate * subs))
+seen = set()
+for k, j, subs in advance_like_the_run(r, sim, t_end):
+    if j < subs:
+        continue  # at the end of each sample only
     pos = sim.positions
     behind = (sim.kind == KIND_CODES["fluid"]) & (pos[:, 0] < -0.5 * dx)
     out = behind & (sim.group == 0) & (pos[:, 0] < -support)
